@@ -1,0 +1,143 @@
+//! One error type for everything a request can fail with, and its wire format: RFC 9457 problem
+//! JSON. Internal detail is logged by the caller, never sent.
+
+use serde::Serialize;
+use utoipa::ToSchema;
+
+use crate::solver::{FieldError, ValidationErrors};
+
+/// One problem with one input field.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, ToSchema)]
+pub struct FieldErrorDto {
+    /// The field's path, e.g. `params.mass`.
+    #[schema(example = "params.mass")]
+    pub field: String,
+    /// What is wrong, with the allowed range.
+    #[schema(example = "must be > 0 kg and <= 100000 kg, got -1")]
+    pub message: String,
+}
+
+impl From<FieldError> for FieldErrorDto {
+    fn from(e: FieldError) -> Self {
+        FieldErrorDto {
+            field: e.field,
+            message: e.message,
+        }
+    }
+}
+
+/// An RFC 9457 problem document (`application/problem+json`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, ToSchema)]
+pub struct Problem {
+    /// A URI naming the kind of problem.
+    #[serde(rename = "type")]
+    #[schema(example = "urn:double-support:problem:invalid-input")]
+    pub kind: String,
+    /// A short summary of the kind.
+    #[schema(example = "invalid input")]
+    pub title: String,
+    /// The HTTP status.
+    #[schema(example = 422)]
+    pub status: u16,
+    /// What happened in this request.
+    pub detail: String,
+    /// For bad input: every problem, by field.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub errors: Option<Vec<FieldErrorDto>>,
+}
+
+/// Everything a request can fail with.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ApiError {
+    /// The body is not JSON (400).
+    #[error("malformed JSON: {0}")]
+    Malformed(String),
+    /// Fields are missing their ranges, have the wrong type or are unknown (422).
+    #[error("invalid input")]
+    Invalid(Vec<FieldError>),
+    /// Valid input for which no DSP exists (422).
+    #[error("{0}")]
+    NoDsp(String),
+    /// The body is over the size limit (413).
+    #[error("the request body is larger than {0} bytes")]
+    TooLarge(usize),
+    /// The solver pool is full (503).
+    #[error("the service is at its limit of concurrent solver work; retry shortly")]
+    Busy,
+    /// The work ran past its deadline (503).
+    #[error("the computation exceeded the deadline of {0} ms")]
+    Deadline(u64),
+    /// A route that does not exist (404).
+    #[error("no such resource")]
+    NotFound,
+    /// A method the route does not take (405).
+    #[error("method not allowed")]
+    MethodNotAllowed,
+    /// The client asked for a media type the route cannot give (406).
+    #[error("not acceptable: this resource is available as application/json or text/csv")]
+    NotAcceptable,
+    /// The body's media type is not JSON (415).
+    #[error("unsupported media type: send application/json")]
+    UnsupportedMediaType,
+    /// Something went wrong inside; the detail is logged, not sent (500).
+    #[error("internal error")]
+    Internal,
+}
+
+impl From<ValidationErrors> for ApiError {
+    fn from(e: ValidationErrors) -> Self {
+        ApiError::Invalid(e.0)
+    }
+}
+
+impl ApiError {
+    /// The HTTP status of this error.
+    pub fn status(&self) -> u16 {
+        match self {
+            ApiError::Malformed(_) => 400,
+            ApiError::Invalid(_) | ApiError::NoDsp(_) => 422,
+            ApiError::TooLarge(_) => 413,
+            ApiError::Busy | ApiError::Deadline(_) => 503,
+            ApiError::NotFound => 404,
+            ApiError::MethodNotAllowed => 405,
+            ApiError::NotAcceptable => 406,
+            ApiError::UnsupportedMediaType => 415,
+            ApiError::Internal => 500,
+        }
+    }
+
+    /// The problem document for this error.
+    pub fn problem(&self) -> Problem {
+        let (kind, title) = match self {
+            ApiError::Malformed(_) => ("malformed-json", "malformed JSON"),
+            ApiError::Invalid(_) => ("invalid-input", "invalid input"),
+            ApiError::NoDsp(_) => ("no-dsp", "no double-support phase for these inputs"),
+            ApiError::TooLarge(_) => ("too-large", "request body too large"),
+            ApiError::Busy => ("busy", "service busy"),
+            ApiError::Deadline(_) => ("deadline", "deadline exceeded"),
+            ApiError::NotFound => ("not-found", "not found"),
+            ApiError::MethodNotAllowed => ("method-not-allowed", "method not allowed"),
+            ApiError::NotAcceptable => ("not-acceptable", "not acceptable"),
+            ApiError::UnsupportedMediaType => ("unsupported-media-type", "unsupported media type"),
+            ApiError::Internal => ("internal", "internal error"),
+        };
+        let (detail, errors) = match self {
+            ApiError::Invalid(errors) => (
+                errors
+                    .iter()
+                    .map(ToString::to_string)
+                    .collect::<Vec<_>>()
+                    .join("; "),
+                Some(errors.iter().cloned().map(FieldErrorDto::from).collect()),
+            ),
+            other => (other.to_string(), None),
+        };
+        Problem {
+            kind: format!("urn:double-support:problem:{kind}"),
+            title: title.to_string(),
+            status: self.status(),
+            detail,
+            errors,
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! The command line: `double-support solve` (and, as they land, `serve`, `sweep`, `phase-plane`,
+//! `openapi`). Each request command reads a request body (API.md) from standard input or
+//! `--input FILE`, prints the response JSON on standard output, or the problem JSON on standard
+//! error with a non-zero exit.
+
+use std::io::Read;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use double_support::api::ApiError;
+use double_support::api::service;
+
+#[derive(Parser)]
+#[command(
+    name = "double-support",
+    version,
+    about = "The double-support phase of walking, solved by shooting (MODEL.md)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Solve one DSP: reads a /solve request body, prints the /solve response.
+    Solve(Io),
+}
+
+#[derive(Args)]
+struct Io {
+    /// Read the request body from this file instead of standard input.
+    #[arg(long, value_name = "FILE")]
+    input: Option<PathBuf>,
+    /// Indent the JSON output.
+    #[arg(long)]
+    pretty: bool,
+}
+
+impl Io {
+    fn read(&self) -> std::io::Result<Vec<u8>> {
+        match &self.input {
+            Some(path) => std::fs::read(path),
+            None => {
+                let mut body = Vec::new();
+                std::io::stdin().read_to_end(&mut body)?;
+                Ok(body)
+            }
+        }
+    }
+
+    /// Runs one request through `answer` and prints the result.
+    fn run<T: serde::Serialize>(
+        &self,
+        answer: impl FnOnce(&[u8]) -> Result<T, ApiError>,
+    ) -> ExitCode {
+        let body = match self.read() {
+            Ok(b) => b,
+            Err(e) => {
+                eprintln!("double-support: cannot read the request: {e}");
+                return ExitCode::from(2);
+            }
+        };
+        let (text, ok) = match answer(&body) {
+            Ok(response) => (self.render(&response), true),
+            Err(error) => (self.render(&error.problem()), false),
+        };
+        if ok {
+            println!("{text}");
+            ExitCode::SUCCESS
+        } else {
+            eprintln!("{text}");
+            ExitCode::FAILURE
+        }
+    }
+
+    fn render(&self, value: &impl serde::Serialize) -> String {
+        if self.pretty {
+            serde_json::to_string_pretty(value)
+        } else {
+            serde_json::to_string(value)
+        }
+        .expect("responses serialize")
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Solve(io) => io.run(|body| service::run_solve(&service::prepare_solve(body)?)),
+    }
+}

@@ -1,0 +1,363 @@
+//! The physics of MODEL.md §1–§3: geometry, the equations of motion, the inverse dynamics of the
+//! rear leg, and every quantity of §5 at one instant.
+//!
+//! The equations are stated in MODEL.md in the rear-leg angle `θ_R`. They are integrated here in
+//! the hip's horizontal position `x = −y0 tan θ_R` (MODEL.md §1), an exact change of variables:
+//! with the hip at constant height the tangential equation (§3) is the same as
+//!
+//! `ẍ = (g / y0) x − (F_F / m) · L / r_F`,  `r_F = √(y0² + (L − x)²)`,
+//!
+//! (the linear inverted pendulum plus the front leg's pull back). In `x` the right-hand side is
+//! smooth and bounded where `θ_R` approaches ±π/2 (where §3's `1/cos²` terms blow up), and it costs
+//! one square root. [`theta_rear_acceleration`] and [`rear_force`] are §3 written out literally;
+//! the tests check that both forms agree at random states.
+
+use super::params::Params;
+
+/// The model with its inputs, and the constants derived from them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Model {
+    /// The validated inputs.
+    pub params: Params,
+    /// `x_i = −y0 tan θ_Ri`, the hip's position at the start, m (rear foot at the origin).
+    pub hip_start: f64,
+    /// `ẋ_i = −y0 θ̇_Ri / cos² θ_Ri`, the hip's velocity at the start, m/s.
+    pub hip_velocity_start: f64,
+    /// `x_f = −y0 tan θ_Rf = L − y0 tan θ_Ff`, where the DSP must end, m.
+    pub hip_end: f64,
+}
+
+impl Model {
+    /// Derives the constants of a model.
+    pub fn new(params: Params) -> Self {
+        let y0 = params.hip_height;
+        let c = params.theta_rear_start.cos();
+        Self {
+            params,
+            hip_start: -y0 * params.theta_rear_start.tan(),
+            hip_velocity_start: -y0 * params.theta_dot_rear_start / (c * c),
+            hip_end: params.foot_separation - y0 * params.theta_front_end.tan(),
+        }
+    }
+
+    /// The force law of eq. 17: `F_F(t) = (t / t_f) F_iSSP`, N.
+    pub fn front_force(&self, t: f64, duration: f64) -> f64 {
+        t / duration * self.params.front_force_end
+    }
+
+    /// Rear-leg length `r_R = √(y0² + x²)`, m.
+    pub fn rear_length(&self, x: f64) -> f64 {
+        self.params.hip_height.hypot(x)
+    }
+
+    /// Front-leg length `r_F = √(y0² + (L − x)²)`, m.
+    pub fn front_length(&self, x: f64) -> f64 {
+        self.params
+            .hip_height
+            .hypot(self.params.foot_separation - x)
+    }
+
+    /// `ẍ` for a front force `front_force`: MODEL.md §3's tangential equation in `x`.
+    pub fn hip_acceleration(&self, x: f64, front_force: f64) -> f64 {
+        let p = &self.params;
+        p.gravity / p.hip_height * x
+            - front_force / p.mass * p.foot_separation / self.front_length(x)
+    }
+
+    /// `∂ẍ/∂x`, for the variational equations of the shooting.
+    pub fn hip_acceleration_dx(&self, x: f64, front_force: f64) -> f64 {
+        let p = &self.params;
+        let r = self.front_length(x);
+        p.gravity / p.hip_height
+            - front_force / p.mass * p.foot_separation * (p.foot_separation - x) / (r * r * r)
+    }
+
+    /// The rear force from the vertical balance (MODEL.md §6), which the motion satisfies
+    /// identically: `F_R = (m g − F_F cos θ_F) / cos θ_R`, N. Cheap; used inside the integrals.
+    pub fn rear_force_balance(&self, x: f64, front_force: f64) -> f64 {
+        let p = &self.params;
+        let y0 = p.hip_height;
+        (p.mass * p.gravity - front_force * y0 / self.front_length(x)) * self.rear_length(x) / y0
+    }
+
+    /// Every quantity of MODEL.md §5 at time `t`, hip position `x` and velocity `v`, during a DSP
+    /// of `duration`.
+    pub fn instant(&self, t: f64, x: f64, v: f64, duration: f64) -> Instant {
+        let p = &self.params;
+        let y0 = p.hip_height;
+        let lambda = p.foot_separation / y0;
+        let front_force = self.front_force(t, duration);
+
+        // Angles: tan θ_R = −x / y0; the closed chain gives tan θ_F = tan θ_R + L / y0.
+        let tan_rear = -x / y0;
+        let tan_front = tan_rear + lambda;
+        let theta_rear = tan_rear.atan();
+        let theta_front = tan_front.atan();
+        let (sin_rear, cos_rear) = theta_rear.sin_cos();
+        let (sin_front, cos_front) = theta_front.sin_cos();
+
+        // Rates: θ̇ = d/dt atan(u) = u̇ / (1 + u²), with u̇ = −v / y0 for both legs.
+        let u_dot = -v / y0;
+        let theta_dot_rear = u_dot * cos_rear * cos_rear;
+        let theta_dot_front = u_dot * cos_front * cos_front;
+        // MODEL.md §3, tangential, solved for θ̈_R.
+        let theta_ddot_rear = theta_rear_acceleration(p, theta_rear, theta_dot_rear, front_force);
+        // θ̈_F from θ̇_F = θ̇_R cos² θ_F / cos² θ_R (MODEL.md §5), differentiated: with
+        // u_F = tan θ_F, ü_F = ü_R, and θ̈ = ü cos² θ − 2 u u̇² cos⁴ θ.
+        let u_ddot = theta_ddot_rear / (cos_rear * cos_rear)
+            + 2.0 * tan_rear * theta_dot_rear * theta_dot_rear / (cos_rear * cos_rear);
+        let theta_ddot_front =
+            u_ddot * cos_front * cos_front - 2.0 * tan_front * u_dot * u_dot * cos_front.powi(4);
+
+        let length_rear = y0 / cos_rear;
+        let length_front = y0 / cos_front;
+        // ṙ = y0 (sin θ / cos² θ) θ̇ (MODEL.md §5).
+        let length_rate_rear = y0 * sin_rear / (cos_rear * cos_rear) * theta_dot_rear;
+        let length_rate_front = y0 * sin_front / (cos_front * cos_front) * theta_dot_front;
+
+        // MODEL.md §3, radial, solved for the rear force (inverse dynamics, eq. 20).
+        let force_rear = rear_force(
+            p,
+            theta_rear,
+            theta_dot_rear,
+            theta_ddot_rear,
+            front_force,
+            theta_front,
+        );
+
+        Instant {
+            t,
+            theta_rear,
+            theta_dot_rear,
+            theta_ddot_rear,
+            theta_front,
+            theta_dot_front,
+            theta_ddot_front,
+            length_rear,
+            length_front,
+            length_rate_rear,
+            length_rate_front,
+            force_rear,
+            force_front: front_force,
+            hip_x: x,
+            hip_velocity: v,
+            speed: v.abs(),
+            power_rear: force_rear * length_rate_rear,
+            power_front: front_force * length_rate_front,
+            normal_rear: force_rear * cos_rear,
+            tangential_rear: force_rear * sin_rear,
+            normal_front: front_force * cos_front,
+            tangential_front: front_force * sin_front,
+        }
+    }
+}
+
+/// MODEL.md §3, tangential (eq. 15), solved for the rear leg's angular acceleration:
+/// `θ̈_R = (c / y0) (g s − 2 y0 (s / c²) θ̇_R² + (F_F / m) sin(θ_F − θ_R))`, rad/s², with the
+/// front angle from the closed chain.
+pub fn theta_rear_acceleration(
+    p: &Params,
+    theta_rear: f64,
+    theta_dot_rear: f64,
+    front_force: f64,
+) -> f64 {
+    let y0 = p.hip_height;
+    let (s, c) = theta_rear.sin_cos();
+    let theta_front = (theta_rear.tan() + p.foot_separation / y0).atan();
+    (c / y0)
+        * (p.gravity * s - 2.0 * y0 * (s / (c * c)) * theta_dot_rear * theta_dot_rear
+            + front_force / p.mass * (theta_front - theta_rear).sin())
+}
+
+/// MODEL.md §3, radial (eq. 16/20), solved for the rear force (inverse dynamics):
+/// `F_R = m y0 (s / c²) θ̈_R + 2 m (y0 / c) tan² θ_R θ̇_R² + m g c − F_F cos(θ_F − θ_R)`, N.
+pub fn rear_force(
+    p: &Params,
+    theta_rear: f64,
+    theta_dot_rear: f64,
+    theta_ddot_rear: f64,
+    front_force: f64,
+    theta_front: f64,
+) -> f64 {
+    let (m, y0, g) = (p.mass, p.hip_height, p.gravity);
+    let (s, c) = theta_rear.sin_cos();
+    let t = s / c;
+    m * y0 * (s / (c * c)) * theta_ddot_rear
+        + 2.0 * m * (y0 / c) * t * t * theta_dot_rear * theta_dot_rear
+        + m * g * c
+        - front_force * (theta_front - theta_rear).cos()
+}
+
+/// All of MODEL.md §5 at one instant. Angles in rad, lengths in m, forces in N, powers in W.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Instant {
+    /// Time since the front foot's touchdown, s.
+    pub t: f64,
+    /// `θ_R`.
+    pub theta_rear: f64,
+    /// `θ̇_R`, rad/s.
+    pub theta_dot_rear: f64,
+    /// `θ̈_R`, rad/s².
+    pub theta_ddot_rear: f64,
+    /// `θ_F`.
+    pub theta_front: f64,
+    /// `θ̇_F`, rad/s.
+    pub theta_dot_front: f64,
+    /// `θ̈_F`, rad/s².
+    pub theta_ddot_front: f64,
+    /// `r_R`.
+    pub length_rear: f64,
+    /// `r_F`.
+    pub length_front: f64,
+    /// `ṙ_R`, m/s.
+    pub length_rate_rear: f64,
+    /// `ṙ_F`, m/s.
+    pub length_rate_front: f64,
+    /// `F_R`, along the rear leg, positive when it pushes.
+    pub force_rear: f64,
+    /// `F_F`.
+    pub force_front: f64,
+    /// Hip position `x`, m from the rear foot.
+    pub hip_x: f64,
+    /// Hip velocity `ẋ`, m/s.
+    pub hip_velocity: f64,
+    /// Speed `V = |θ̇_R| y0 / cos² θ_R = |ẋ|`, m/s.
+    pub speed: f64,
+    /// `P_R = F_R ṙ_R`, W.
+    pub power_rear: f64,
+    /// `P_F = F_F ṙ_F`, W.
+    pub power_front: f64,
+    /// Rear foot's normal ground reaction `F_R cos θ_R`.
+    pub normal_rear: f64,
+    /// Rear foot's tangential ground reaction `F_R sin θ_R`.
+    pub tangential_rear: f64,
+    /// Front foot's normal ground reaction `F_F cos θ_F`.
+    pub normal_front: f64,
+    /// Front foot's tangential ground reaction `F_F sin θ_F`.
+    pub tangential_front: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::params::{Params, paper_input};
+    use proptest::prelude::*;
+
+    fn paper() -> Model {
+        Model::new(Params::parse(&paper_input()).unwrap())
+    }
+
+    #[test]
+    fn rear_force_at_start_carries_the_whole_weight() {
+        let m = paper();
+        let i = m.instant(0.0, m.hip_start, m.hip_velocity_start, 0.118);
+        let expected = 70.0 * 10.0 / (std::f64::consts::PI / 10.0).cos();
+        assert!((i.force_rear - expected).abs() < 1e-9, "{}", i.force_rear);
+        assert!((expected - 736.02).abs() < 5e-3);
+        assert_eq!(i.force_front, 0.0);
+    }
+
+    /// MODEL.md §7: the paper's 684.048 N is §3's inverse dynamics with `θ̈_R(0)` set to zero.
+    #[test]
+    fn papers_start_force_is_the_inverse_dynamics_with_zero_acceleration() {
+        let m = paper();
+        let p = &m.params;
+        let f = rear_force(
+            p,
+            p.theta_rear_start,
+            p.theta_dot_rear_start,
+            0.0,
+            0.0,
+            p.theta_front_start(),
+        );
+        assert!((f - 684.0481).abs() < 5e-3, "{f}");
+    }
+
+    #[test]
+    fn the_hip_starts_at_the_papers_speed() {
+        let m = paper();
+        assert!((m.hip_velocity_start - 1.2).abs() < 1e-4);
+        // x_f − x_i is the displacement of MODEL.md §5, both ways of writing it.
+        let p = &m.params;
+        let s1 = p.hip_height * (p.theta_rear_start.tan() - p.theta_rear_end().tan());
+        let s2 = p.foot_separation - p.min_foot_separation();
+        assert!((m.hip_end - m.hip_start - s1).abs() < 1e-14);
+        assert!((s1 - s2).abs() < 1e-14);
+    }
+
+    proptest! {
+        /// The change of variables is exact: §3's θ̈_R equals the one implied by ẍ.
+        #[test]
+        fn hip_form_and_angle_form_of_the_motion_agree(
+            x in -3.0f64..3.0, v in 0.01f64..5.0, f in 0.0f64..3000.0,
+            y0 in 0.3f64..2.0, l in 0.1f64..2.0, g in 1.0f64..30.0, mass in 1.0f64..200.0,
+        ) {
+            let mut input = paper_input();
+            input.hip_height = y0;
+            input.foot_separation = l;
+            input.gravity = g;
+            input.mass = mass;
+            let m = Model::new(Params::parse(&input).unwrap());
+            let a = m.hip_acceleration(x, f);
+            // θ = −atan(x/y0): θ̈ = −y0 (a r² − 2 x v²) / r⁴ with r² = y0² + x².
+            let r2 = y0 * y0 + x * x;
+            let expected = -y0 * (a * r2 - 2.0 * x * v * v) / (r2 * r2);
+            let theta = (-x / y0).atan();
+            let theta_dot = -y0 * v / r2;
+            let literal = theta_rear_acceleration(&m.params, theta, theta_dot, f);
+            prop_assert!((literal - expected).abs() <= 1e-9 * (1.0 + expected.abs()),
+                "{literal} vs {expected}");
+        }
+
+        /// MODEL.md §6: F_R cos θ_R + F_F cos θ_F = m g at every instant, with F_R from §3's
+        /// inverse dynamics; and it equals the cheap balance form used in the integrals.
+        #[test]
+        fn vertical_balance_holds_at_any_state(
+            x in -2.0f64..2.0, v in 0.01f64..5.0, t in 0.0f64..1.0,
+        ) {
+            let m = paper();
+            let i = m.instant(t, x, v, 1.0);
+            let weight = m.params.mass * m.params.gravity;
+            prop_assert!((i.normal_rear + i.normal_front - weight).abs() < 1e-9 * weight);
+            let balance = m.rear_force_balance(x, i.force_front);
+            prop_assert!((balance - i.force_rear).abs() < 1e-9 * (1.0 + balance.abs()));
+        }
+
+        /// Each leg's force lies along the leg: |F_t| / F_n = |tan θ|.
+        #[test]
+        fn friction_ratio_is_the_legs_slope(x in -2.0f64..2.0, v in 0.01f64..5.0, t in 0.01f64..1.0) {
+            let m = paper();
+            let i = m.instant(t, x, v, 1.0);
+            prop_assert!((i.tangential_front / i.normal_front - i.theta_front.tan()).abs() < 1e-12);
+            prop_assert!((i.tangential_rear / i.normal_rear - i.theta_rear.tan()).abs() < 1e-9);
+        }
+
+        /// The two legs' powers add up to the rate of change of kinetic energy, m ẋ ẍ.
+        #[test]
+        fn leg_powers_add_up_to_the_kinetic_energy_rate(x in -2.0f64..2.0, v in 0.01f64..5.0, t in 0.0f64..1.0) {
+            let m = paper();
+            let i = m.instant(t, x, v, 1.0);
+            let rate = m.params.mass * v * m.hip_acceleration(x, i.force_front);
+            prop_assert!((i.power_rear + i.power_front - rate).abs() < 1e-8 * (1.0 + rate.abs()));
+        }
+
+        /// θ̈_F against a central difference of θ̇_F along the motion.
+        #[test]
+        fn front_angular_acceleration_is_the_derivative_of_its_rate(x in -1.0f64..1.0, v in 0.1f64..3.0) {
+            let m = paper();
+            let f = 300.0;
+            let h = 1e-6;
+            let a = m.hip_acceleration(x, f);
+            let at = |dt: f64| {
+                let xx = x + v * dt + 0.5 * a * dt * dt;
+                let vv = v + a * dt;
+                // Hold the force fixed: t = duration·f/F_end keeps F_F = f.
+                m.instant(f / m.params.front_force_end, xx, vv, 1.0).theta_dot_front
+            };
+            let numeric = (at(h) - at(-h)) / (2.0 * h);
+            let i = m.instant(f / m.params.front_force_end, x, v, 1.0);
+            prop_assert!((numeric - i.theta_ddot_front).abs() < 1e-5 * (1.0 + numeric.abs()),
+                "{numeric} vs {}", i.theta_ddot_front);
+        }
+    }
+}

@@ -1,0 +1,698 @@
+//! The inputs of MODEL.md §2 and the numerical settings, and their validation ("parse, don't
+//! validate"): a [`ParamsInput`] holds what a caller gave, complete but unchecked; [`Params`] and
+//! [`Numerics`] can only hold values inside their physical ranges, so the solver never re-checks
+//! and never sees a NaN. Every problem is reported, each named by its field.
+
+use std::f64::consts::FRAC_PI_2;
+use std::fmt;
+
+/// How the front leg's force at the end of the DSP (`F_iSSP`) is chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FrontForceEnd {
+    /// A force in newtons.
+    Newtons(f64),
+    /// The constant-height single support that follows: `F_iSSP = m g / cos θ_Ff` (MODEL.md §2).
+    ConstantHeight,
+}
+
+/// The physical inputs as given, every one present, not yet checked. Exactly one of
+/// `theta_dot_rear_start` and `speed_start` must be `Some`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParamsInput {
+    /// `g`, m/s².
+    pub gravity: f64,
+    /// `y0`, the constant hip height, m.
+    pub hip_height: f64,
+    /// `m`, the point mass at the hip, kg.
+    pub mass: f64,
+    /// `L`, the step length between the feet, m.
+    pub foot_separation: f64,
+    /// `θ_Ri`, the rear-leg angle at the start, rad from the vertical, counter-clockwise.
+    pub theta_rear_start: f64,
+    /// `θ̇_Ri`, rad/s (negative for forward walking).
+    pub theta_dot_rear_start: Option<f64>,
+    /// `V_i`, the hip speed at the start, m/s: the alternative to `theta_dot_rear_start`.
+    pub speed_start: Option<f64>,
+    /// `θ_Ff`, the front-leg angle at the end, rad.
+    pub theta_front_end: f64,
+    /// `F_iSSP`.
+    pub front_force_end: FrontForceEnd,
+    /// `F_n^min`, the least normal force the rear leg must keep, N.
+    pub min_normal_force: f64,
+    /// `μ`, the foot–ground friction coefficient.
+    pub friction_coefficient: f64,
+}
+
+/// The numerical settings as given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NumericsInput {
+    /// Relative tolerance of the integrator.
+    pub rtol: f64,
+    /// Absolute tolerance of the integrator.
+    pub atol: f64,
+    /// Lower end of the search for the DSP duration, s.
+    pub duration_min: f64,
+    /// Upper end of the search, s.
+    pub duration_max: f64,
+    /// Trial durations in the scan for sign changes of ε.
+    pub scan_points: usize,
+}
+
+/// One problem with one input.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FieldError {
+    /// The input's path, e.g. `params.mass`.
+    pub field: String,
+    /// What is wrong, with the allowed range and the value given.
+    pub message: String,
+}
+
+impl fmt::Display for FieldError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.field, self.message)
+    }
+}
+
+/// Every problem found in one request.
+#[derive(Debug, Clone, Default, PartialEq, Eq, thiserror::Error)]
+#[error("invalid input: {}", .0.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "))]
+pub struct ValidationErrors(pub Vec<FieldError>);
+
+impl ValidationErrors {
+    /// Adds a problem.
+    pub fn push(&mut self, field: impl Into<String>, message: impl Into<String>) {
+        self.0.push(FieldError {
+            field: field.into(),
+            message: message.into(),
+        });
+    }
+
+    /// `Ok(value)` when no problem was recorded.
+    pub fn into_result<T>(self, value: impl FnOnce() -> T) -> Result<T, ValidationErrors> {
+        if self.0.is_empty() {
+            Ok(value())
+        } else {
+            Err(self)
+        }
+    }
+}
+
+/// An interval bound: the value and whether it is allowed itself.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Bound {
+    Open(f64),
+    Closed(f64),
+}
+
+/// The allowed range of one input, with its unit, for checks and messages.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Range {
+    pub low: Bound,
+    pub high: Bound,
+    pub unit: &'static str,
+}
+
+impl Range {
+    const fn new(low: Bound, high: Bound, unit: &'static str) -> Self {
+        Self { low, high, unit }
+    }
+
+    pub(crate) fn contains(&self, v: f64) -> bool {
+        let above = match self.low {
+            Bound::Open(l) => v > l,
+            Bound::Closed(l) => v >= l,
+        };
+        let below = match self.high {
+            Bound::Open(h) => v < h,
+            Bound::Closed(h) => v <= h,
+        };
+        v.is_finite() && above && below
+    }
+
+    /// `must be > 0 kg and ≤ 100000 kg`, the phrase used in every message.
+    pub(crate) fn describe(&self) -> String {
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        let low = match self.low {
+            Bound::Open(l) => format!("> {}{unit}", number(l)),
+            Bound::Closed(l) => format!(">= {}{unit}", number(l)),
+        };
+        let high = match self.high {
+            Bound::Open(h) => format!("< {}{unit}", number(h)),
+            Bound::Closed(h) => format!("<= {}{unit}", number(h)),
+        };
+        format!("must be {low} and {high}")
+    }
+
+    fn check(&self, errors: &mut ValidationErrors, field: &str, value: f64) {
+        if !value.is_finite() {
+            errors.push(field, format!("must be a finite number, got {value}"));
+        } else if !self.contains(value) {
+            errors.push(field, format!("{}, got {}", self.describe(), number(value)));
+        }
+    }
+}
+
+/// Formats a number the way a person would write it: `0.8`, `-1`, `1e-12`, `1.5707963267948966`.
+pub(crate) fn number(v: f64) -> String {
+    if v == FRAC_PI_2 {
+        return "1.5707963267948966 (pi/2)".into();
+    }
+    if v == -FRAC_PI_2 {
+        return "-1.5707963267948966 (-pi/2)".into();
+    }
+    format!("{v}")
+}
+
+/// The allowed ranges, by input. Public through [`range_of`] so that callers (the HTTP spec,
+/// sweep axes) quote the same numbers.
+pub(crate) const RANGES: &[(&str, Range)] = &[
+    (
+        "gravity",
+        Range::new(Bound::Open(0.0), Bound::Closed(100.0), "m/s^2"),
+    ),
+    (
+        "hip_height",
+        Range::new(Bound::Open(0.0), Bound::Closed(10.0), "m"),
+    ),
+    (
+        "mass",
+        Range::new(Bound::Open(0.0), Bound::Closed(100_000.0), "kg"),
+    ),
+    (
+        "foot_separation",
+        Range::new(Bound::Open(0.0), Bound::Closed(20.0), "m"),
+    ),
+    (
+        "theta_rear_start",
+        Range::new(Bound::Open(-FRAC_PI_2), Bound::Open(FRAC_PI_2), "rad"),
+    ),
+    (
+        "theta_dot_rear_start",
+        Range::new(Bound::Closed(-50.0), Bound::Open(0.0), "rad/s"),
+    ),
+    (
+        "speed_start",
+        Range::new(Bound::Open(0.0), Bound::Closed(50.0), "m/s"),
+    ),
+    (
+        "theta_front_end",
+        Range::new(Bound::Open(-FRAC_PI_2), Bound::Open(FRAC_PI_2), "rad"),
+    ),
+    (
+        "front_force_end",
+        Range::new(Bound::Closed(0.0), Bound::Closed(1e7), "N"),
+    ),
+    (
+        "min_normal_force",
+        Range::new(Bound::Closed(0.0), Bound::Closed(1e7), "N"),
+    ),
+    (
+        "friction_coefficient",
+        Range::new(Bound::Closed(0.0), Bound::Closed(100.0), ""),
+    ),
+    (
+        "rtol",
+        Range::new(Bound::Closed(1e-13), Bound::Closed(1e-3), ""),
+    ),
+    (
+        "atol",
+        Range::new(Bound::Closed(1e-16), Bound::Closed(1e-3), ""),
+    ),
+    (
+        "duration_min",
+        Range::new(Bound::Open(0.0), Bound::Open(60.0), "s"),
+    ),
+    (
+        "duration_max",
+        Range::new(Bound::Open(0.0), Bound::Closed(60.0), "s"),
+    ),
+];
+
+/// The scan's size limits.
+pub const SCAN_POINTS_RANGE: (usize, usize) = (4, 2000);
+
+/// The allowed range of a named input (`"mass"`, `"rtol"`, …) as a phrase, for documentation.
+pub fn range_of(name: &str) -> Option<String> {
+    lookup(name).map(|r| r.describe())
+}
+
+pub(crate) fn lookup(name: &str) -> Option<Range> {
+    RANGES.iter().find(|(n, _)| *n == name).map(|(_, r)| *r)
+}
+
+fn check(errors: &mut ValidationErrors, prefix: &str, name: &str, value: f64) {
+    let range = lookup(name).expect("every checked input has a range");
+    range.check(errors, &format!("{prefix}.{name}"), value);
+}
+
+/// Validated physical inputs, with `θ̇_Ri` and `F_iSSP` resolved to numbers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params {
+    /// `g`, m/s².
+    pub gravity: f64,
+    /// `y0`, m.
+    pub hip_height: f64,
+    /// `m`, kg.
+    pub mass: f64,
+    /// `L`, m.
+    pub foot_separation: f64,
+    /// `θ_Ri`, rad.
+    pub theta_rear_start: f64,
+    /// `θ̇_Ri`, rad/s, negative.
+    pub theta_dot_rear_start: f64,
+    /// `θ_Ff`, rad.
+    pub theta_front_end: f64,
+    /// `F_iSSP`, N.
+    pub front_force_end: f64,
+    /// How `front_force_end` was chosen.
+    pub front_force_choice: FrontForceEnd,
+    /// `F_n^min`, N.
+    pub min_normal_force: f64,
+    /// `μ`.
+    pub friction_coefficient: f64,
+}
+
+impl Params {
+    /// Checks every input against its range; on success resolves `θ̇_Ri` from a speed
+    /// (`θ̇_Ri = −V_i cos² θ_Ri / y0`, MODEL.md §2) and `F_iSSP` from the constant-height choice.
+    pub fn parse(input: &ParamsInput) -> Result<Params, ValidationErrors> {
+        let mut errors = ValidationErrors::default();
+        let p = "params";
+        check(&mut errors, p, "gravity", input.gravity);
+        check(&mut errors, p, "hip_height", input.hip_height);
+        check(&mut errors, p, "mass", input.mass);
+        check(&mut errors, p, "foot_separation", input.foot_separation);
+        check(&mut errors, p, "theta_rear_start", input.theta_rear_start);
+        check(&mut errors, p, "theta_front_end", input.theta_front_end);
+        check(&mut errors, p, "min_normal_force", input.min_normal_force);
+        check(
+            &mut errors,
+            p,
+            "friction_coefficient",
+            input.friction_coefficient,
+        );
+        match (input.theta_dot_rear_start, input.speed_start) {
+            (Some(_), Some(_)) => errors.push(
+                "params.speed_start",
+                "give either speed_start or theta_dot_rear_start, not both",
+            ),
+            (None, None) => errors.push(
+                "params.theta_dot_rear_start",
+                "one of theta_dot_rear_start or speed_start is required",
+            ),
+            (Some(rate), None) => check(&mut errors, p, "theta_dot_rear_start", rate),
+            (None, Some(speed)) => check(&mut errors, p, "speed_start", speed),
+        }
+        if let FrontForceEnd::Newtons(f) = input.front_force_end {
+            check(&mut errors, p, "front_force_end", f);
+        }
+        errors.into_result(|| {
+            let cos_start = input.theta_rear_start.cos();
+            let theta_dot_rear_start = match (input.theta_dot_rear_start, input.speed_start) {
+                (Some(rate), _) => rate,
+                (None, Some(speed)) => -speed * cos_start * cos_start / input.hip_height,
+                (None, None) => unreachable!("rejected above"),
+            };
+            let front_force_end = match input.front_force_end {
+                FrontForceEnd::Newtons(f) => f,
+                FrontForceEnd::ConstantHeight => {
+                    input.mass * input.gravity / input.theta_front_end.cos()
+                }
+            };
+            Params {
+                gravity: input.gravity,
+                hip_height: input.hip_height,
+                mass: input.mass,
+                foot_separation: input.foot_separation,
+                theta_rear_start: input.theta_rear_start,
+                theta_dot_rear_start,
+                theta_front_end: input.theta_front_end,
+                front_force_end,
+                front_force_choice: input.front_force_end,
+                min_normal_force: input.min_normal_force,
+                friction_coefficient: input.friction_coefficient,
+            }
+        })
+    }
+
+    /// `θ_Fi = atan(tan θ_Ri + L/y0)`, the front-leg angle at touchdown (MODEL.md §2).
+    pub fn theta_front_start(&self) -> f64 {
+        (self.theta_rear_start.tan() + self.foot_separation / self.hip_height).atan()
+    }
+
+    /// `θ_Rf = atan(tan θ_Ff − L/y0)`, the rear-leg angle the DSP must end at.
+    pub fn theta_rear_end(&self) -> f64 {
+        (self.theta_front_end.tan() - self.foot_separation / self.hip_height).atan()
+    }
+
+    /// `V_i = |θ̇_Ri| y0 / cos² θ_Ri`, m/s.
+    pub fn speed_start(&self) -> f64 {
+        let c = self.theta_rear_start.cos();
+        self.theta_dot_rear_start.abs() * self.hip_height / (c * c)
+    }
+
+    /// The least foot separation for which the hip moves forward: `y0 (tan θ_Ff − tan θ_Ri)`
+    /// (MODEL.md §4).
+    pub fn min_foot_separation(&self) -> f64 {
+        self.hip_height * (self.theta_front_end.tan() - self.theta_rear_start.tan())
+    }
+}
+
+impl Default for NumericsInput {
+    /// The API's defaults (API.md "The parameters"); the scan's size is this project's choice.
+    fn default() -> Self {
+        Self {
+            rtol: 1e-10,
+            atol: 1e-12,
+            duration_min: 0.001,
+            duration_max: 5.0,
+            scan_points: DEFAULT_SCAN_POINTS,
+        }
+    }
+}
+
+/// Trial durations of the default scan.
+pub const DEFAULT_SCAN_POINTS: usize = 48;
+
+/// Validated numerical settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Numerics {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+    /// Lower end of the duration search, s.
+    pub duration_min: f64,
+    /// Upper end, s.
+    pub duration_max: f64,
+    /// Trial durations in the scan.
+    pub scan_points: usize,
+}
+
+impl Numerics {
+    /// Checks the settings.
+    pub fn parse(input: &NumericsInput) -> Result<Numerics, ValidationErrors> {
+        let mut errors = ValidationErrors::default();
+        let p = "numerics";
+        check(&mut errors, p, "rtol", input.rtol);
+        check(&mut errors, p, "atol", input.atol);
+        check(&mut errors, p, "duration_min", input.duration_min);
+        check(&mut errors, p, "duration_max", input.duration_max);
+        if input.duration_min.is_finite()
+            && input.duration_max.is_finite()
+            && input.duration_min >= input.duration_max
+        {
+            errors.push(
+                "numerics.duration_max",
+                format!(
+                    "must be greater than duration_min ({} s), got {} s",
+                    number(input.duration_min),
+                    number(input.duration_max)
+                ),
+            );
+        }
+        let (lo, hi) = SCAN_POINTS_RANGE;
+        if !(lo..=hi).contains(&input.scan_points) {
+            errors.push(
+                "numerics.scan_points",
+                format!("must be >= {lo} and <= {hi}, got {}", input.scan_points),
+            );
+        }
+        errors.into_result(|| Numerics {
+            rtol: input.rtol,
+            atol: input.atol,
+            duration_min: input.duration_min,
+            duration_max: input.duration_max,
+            scan_points: input.scan_points,
+        })
+    }
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics::parse(&NumericsInput::default()).expect("the defaults are valid")
+    }
+}
+
+/// The paper's inputs (MODEL.md §2, API.md), complete: what `{}` asks for.
+pub fn paper_input() -> ParamsInput {
+    ParamsInput {
+        gravity: 10.0,
+        hip_height: 1.0,
+        mass: 70.0,
+        foot_separation: 0.8,
+        theta_rear_start: -std::f64::consts::PI / 10.0,
+        theta_dot_rear_start: Some(-1.0854),
+        speed_start: None,
+        theta_front_end: std::f64::consts::PI / 10.0,
+        front_force_end: FrontForceEnd::Newtons(720.4126),
+        min_normal_force: 0.0,
+        friction_coefficient: 1.0,
+    }
+}
+
+/// A numeric input of [`ParamsInput`], by name: what a sweep axis or a periodic solve varies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Parameter {
+    /// `gravity`.
+    Gravity,
+    /// `hip_height`.
+    HipHeight,
+    /// `mass`.
+    Mass,
+    /// `foot_separation`.
+    FootSeparation,
+    /// `theta_rear_start`.
+    ThetaRearStart,
+    /// `theta_dot_rear_start` (replaces a given `speed_start`).
+    ThetaDotRearStart,
+    /// `speed_start` (replaces a given `theta_dot_rear_start`).
+    SpeedStart,
+    /// `theta_front_end`.
+    ThetaFrontEnd,
+    /// `front_force_end`, in newtons.
+    FrontForceEnd,
+    /// `min_normal_force`.
+    MinNormalForce,
+    /// `friction_coefficient`.
+    FrictionCoefficient,
+}
+
+impl Parameter {
+    /// Every parameter, in API.md order.
+    pub const ALL: [Parameter; 11] = [
+        Parameter::Gravity,
+        Parameter::HipHeight,
+        Parameter::Mass,
+        Parameter::FootSeparation,
+        Parameter::ThetaRearStart,
+        Parameter::ThetaDotRearStart,
+        Parameter::SpeedStart,
+        Parameter::ThetaFrontEnd,
+        Parameter::FrontForceEnd,
+        Parameter::MinNormalForce,
+        Parameter::FrictionCoefficient,
+    ];
+
+    /// The field's name in `params`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Parameter::Gravity => "gravity",
+            Parameter::HipHeight => "hip_height",
+            Parameter::Mass => "mass",
+            Parameter::FootSeparation => "foot_separation",
+            Parameter::ThetaRearStart => "theta_rear_start",
+            Parameter::ThetaDotRearStart => "theta_dot_rear_start",
+            Parameter::SpeedStart => "speed_start",
+            Parameter::ThetaFrontEnd => "theta_front_end",
+            Parameter::FrontForceEnd => "front_force_end",
+            Parameter::MinNormalForce => "min_normal_force",
+            Parameter::FrictionCoefficient => "friction_coefficient",
+        }
+    }
+
+    /// The parameter of a name, or a message listing the names.
+    pub fn parse(name: &str) -> Result<Parameter, String> {
+        Parameter::ALL
+            .into_iter()
+            .find(|p| p.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<_> = Parameter::ALL.iter().map(|p| p.name()).collect();
+                format!(
+                    "must be one of the numeric fields of params ({}), got {name:?}",
+                    names.join(", ")
+                )
+            })
+    }
+
+    /// Whether the motion depends on it (the constraint thresholds do not).
+    pub fn affects_motion(self) -> bool {
+        !matches!(
+            self,
+            Parameter::MinNormalForce | Parameter::FrictionCoefficient
+        )
+    }
+
+    /// Its allowed range, as a phrase.
+    pub fn range(self) -> String {
+        range_of(self.name()).expect("every parameter has a range")
+    }
+
+    /// Sets it in `input`; a speed replaces an angular rate and the other way round, and a
+    /// number replaces the constant-height choice.
+    pub fn set(self, input: &mut ParamsInput, value: f64) {
+        match self {
+            Parameter::Gravity => input.gravity = value,
+            Parameter::HipHeight => input.hip_height = value,
+            Parameter::Mass => input.mass = value,
+            Parameter::FootSeparation => input.foot_separation = value,
+            Parameter::ThetaRearStart => input.theta_rear_start = value,
+            Parameter::ThetaDotRearStart => {
+                input.theta_dot_rear_start = Some(value);
+                input.speed_start = None;
+            }
+            Parameter::SpeedStart => {
+                input.speed_start = Some(value);
+                input.theta_dot_rear_start = None;
+            }
+            Parameter::ThetaFrontEnd => input.theta_front_end = value,
+            Parameter::FrontForceEnd => input.front_force_end = FrontForceEnd::Newtons(value),
+            Parameter::MinNormalForce => input.min_normal_force = value,
+            Parameter::FrictionCoefficient => input.friction_coefficient = value,
+        }
+    }
+
+    /// Its value in validated parameters (a speed or an angular rate derived if not given).
+    pub fn get(self, p: &Params) -> f64 {
+        match self {
+            Parameter::Gravity => p.gravity,
+            Parameter::HipHeight => p.hip_height,
+            Parameter::Mass => p.mass,
+            Parameter::FootSeparation => p.foot_separation,
+            Parameter::ThetaRearStart => p.theta_rear_start,
+            Parameter::ThetaDotRearStart => p.theta_dot_rear_start,
+            Parameter::SpeedStart => p.speed_start(),
+            Parameter::ThetaFrontEnd => p.theta_front_end,
+            Parameter::FrontForceEnd => p.front_force_end,
+            Parameter::MinNormalForce => p.min_normal_force,
+            Parameter::FrictionCoefficient => p.friction_coefficient,
+        }
+    }
+
+    /// Whether `value` is inside its range.
+    pub fn admits(self, value: f64) -> bool {
+        lookup(self.name()).expect("ranged").contains(value)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_case_is_valid_and_derives_the_papers_angles() {
+        let p = Params::parse(&paper_input()).unwrap();
+        assert!((p.theta_front_start() - 0.4435).abs() < 5e-5);
+        assert!((p.theta_rear_end() + 0.4435).abs() < 5e-5);
+        assert!((p.min_foot_separation() - 0.6498).abs() < 5e-5);
+        assert!((p.speed_start() - 1.2).abs() < 1e-4, "{}", p.speed_start());
+    }
+
+    #[test]
+    fn a_negative_mass_is_named_with_its_range_and_value() {
+        let mut input = paper_input();
+        input.mass = -1.0;
+        let errors = Params::parse(&input).unwrap_err();
+        assert_eq!(errors.0.len(), 1);
+        assert_eq!(errors.0[0].field, "params.mass");
+        assert_eq!(
+            errors.0[0].message,
+            "must be > 0 kg and <= 100000 kg, got -1"
+        );
+    }
+
+    #[test]
+    fn every_problem_is_reported_at_once() {
+        let mut input = paper_input();
+        input.gravity = f64::NAN;
+        input.theta_rear_start = FRAC_PI_2;
+        input.speed_start = Some(1.0);
+        input.front_force_end = FrontForceEnd::Newtons(-3.0);
+        let fields: Vec<_> = Params::parse(&input)
+            .unwrap_err()
+            .0
+            .into_iter()
+            .map(|e| e.field)
+            .collect();
+        assert_eq!(
+            fields,
+            [
+                "params.gravity",
+                "params.theta_rear_start",
+                "params.speed_start",
+                "params.front_force_end"
+            ]
+        );
+    }
+
+    #[test]
+    fn an_angle_at_a_right_angle_is_rejected() {
+        let mut input = paper_input();
+        input.theta_front_end = -FRAC_PI_2;
+        let e = Params::parse(&input).unwrap_err();
+        assert_eq!(e.0[0].field, "params.theta_front_end");
+        assert!(e.0[0].message.contains("pi/2"), "{}", e.0[0].message);
+    }
+
+    #[test]
+    fn a_speed_is_turned_into_the_rear_legs_angular_rate() {
+        let mut input = paper_input();
+        input.theta_dot_rear_start = None;
+        input.speed_start = Some(1.2);
+        let p = Params::parse(&input).unwrap();
+        let c = input.theta_rear_start.cos();
+        assert!((p.theta_dot_rear_start + 1.2 * c * c).abs() < 1e-15);
+        assert!((p.theta_dot_rear_start + 1.0854).abs() < 1e-4);
+    }
+
+    #[test]
+    fn constant_height_gives_the_single_support_stance_force() {
+        let mut input = paper_input();
+        input.front_force_end = FrontForceEnd::ConstantHeight;
+        let p = Params::parse(&input).unwrap();
+        assert!(
+            (p.front_force_end - 736.0236).abs() < 1e-4,
+            "{}",
+            p.front_force_end
+        );
+    }
+
+    #[test]
+    fn numerics_need_an_ordered_search_interval() {
+        let n = NumericsInput {
+            duration_min: 2.0,
+            duration_max: 1.0,
+            rtol: 0.0,
+            scan_points: 1,
+            ..NumericsInput::default()
+        };
+        let fields: Vec<_> = Numerics::parse(&n)
+            .unwrap_err()
+            .0
+            .into_iter()
+            .map(|e| e.field)
+            .collect();
+        assert_eq!(
+            fields,
+            [
+                "numerics.rtol",
+                "numerics.duration_max",
+                "numerics.scan_points"
+            ]
+        );
+    }
+}

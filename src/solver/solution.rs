@@ -1,0 +1,586 @@
+//! What a solution reports (MODEL.md §5): the time series, the summary figures, the work of each
+//! leg, the constraints and the periodicity residual, all read off the continuous solution of the
+//! converged trial, never off the user's sample grid.
+
+use super::integrator::State;
+use super::model::{Instant, Model};
+use super::params::{Numerics, Params};
+use super::roots::brent;
+use super::shooting::{DenseSolution, FULL, NoDsp, TrialEnd, component, full_trial, shoot};
+
+/// What to return besides the summary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SolveOptions {
+    /// Points of the time series, evenly spaced over `[0, t_f]`, ends included (≥ 2).
+    pub samples: usize,
+    /// Points of the ε(t_f) curve (0 for none).
+    pub epsilon_curve: usize,
+}
+
+/// A leg.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Leg {
+    /// The trailing leg, whose foot is the origin.
+    Rear,
+    /// The leading leg, at `x = L`.
+    Front,
+}
+
+/// Positive, negative and net work of one power signal, J.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WorkSplit {
+    /// `∫ max(P, 0) dt`.
+    pub positive: f64,
+    /// `∫ min(P, 0) dt`.
+    pub negative: f64,
+    /// `∫ P dt`.
+    pub net: f64,
+}
+
+/// The individual-limbs work (eq. 1–4) and the combined-limbs work.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Work {
+    /// Rear leg.
+    pub rear: WorkSplit,
+    /// Front leg.
+    pub front: WorkSplit,
+    /// `W⁺_R + W⁺_F`, `W⁻_R + W⁻_F`, and the net.
+    pub total: WorkSplit,
+    /// The split of `P_R + P_F`.
+    pub combined_limbs: WorkSplit,
+}
+
+/// The least-squares line `F_R(t) ≈ slope · t + intercept` over `[0, t_f]` (eq. 32), fitted in
+/// the continuum (the integrals of `F_R`, `t F_R` and `F_R²` are integrated with the solution).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineFit {
+    /// N/s.
+    pub slope: f64,
+    /// N.
+    pub intercept: f64,
+    /// The coefficient of determination `1 − SS_res / SS_tot`.
+    pub r2: f64,
+    /// Adjusted R²: in the continuum limit (infinitely many points) it equals `r2`.
+    pub adjusted_r2: f64,
+}
+
+/// The summary figures of MODEL.md §5.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Summary {
+    /// `F_R(0)`, N.
+    pub force_rear_start: f64,
+    /// `F_R(t_f)`, N.
+    pub force_rear_end: f64,
+    /// Least `F_R` over the DSP, N.
+    pub force_rear_min: f64,
+    /// Greatest `F_R`, N.
+    pub force_rear_max: f64,
+    /// `F_F(t_f) = F_iSSP`, N.
+    pub force_front_end: f64,
+    /// The line fitted to `F_R`.
+    pub force_rear_fit: LineFit,
+    /// `θ_R(t_f)` of the solution, rad.
+    pub theta_rear_end: f64,
+    /// `θ_Fi`, rad.
+    pub theta_front_start: f64,
+    /// `θ̇_F(t_f)`, rad/s.
+    pub theta_dot_front_end: f64,
+    /// Hip displacement `s`, m.
+    pub displacement: f64,
+    /// `V_i`, m/s.
+    pub speed_start: f64,
+    /// `V_f`, m/s.
+    pub speed_end: f64,
+    /// `s / t_f` (eq. 22), m/s.
+    pub speed_mean: f64,
+    /// Work.
+    pub work: Work,
+    /// `½ m (V_f² − V_i²)`, J.
+    pub kinetic_energy_change: f64,
+}
+
+/// The unilateral-contact check (eq. 30) of the rear leg: its normal force must stay at or
+/// above `min_normal_force` throughout. The front leg's force is the prescribed ramp from zero, so
+/// it never pulls and is not checked against the threshold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unilateral {
+    /// Whether it holds.
+    pub ok: bool,
+    /// The least normal force, N.
+    pub min_normal_force: f64,
+    /// The leg where it occurs.
+    pub leg: Leg,
+    /// When, s.
+    pub time: f64,
+    /// The threshold `F_n^min`, N.
+    pub threshold: f64,
+    /// `min_normal_force − threshold`, N (negative when violated).
+    pub margin: f64,
+}
+
+/// The friction check (eq. 31): `|F_t| ≤ μ F_n` for each loaded leg. Since each force lies along
+/// its leg the ratio is `|tan θ|` of that leg (MODEL.md §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Friction {
+    /// Whether it holds.
+    pub ok: bool,
+    /// The greatest `|F_t| / F_n`: the least μ that prevents slip.
+    pub max_ratio: f64,
+    /// The leg where it occurs (the rear on a tie).
+    pub leg: Leg,
+    /// When, s.
+    pub time: f64,
+    /// The μ given.
+    pub coefficient: f64,
+    /// `μ − max_ratio` (negative when violated).
+    pub margin: f64,
+}
+
+/// The constraints and a verdict.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constraints {
+    /// Both hold.
+    pub feasible: bool,
+    /// Eq. 30.
+    pub unilateral: Unilateral,
+    /// Eq. 31.
+    pub friction: Friction,
+    /// The verdict in plain words.
+    pub verdict: String,
+}
+
+/// One point of the paper's ε(t_f) curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EpsilonPoint {
+    /// Trial `t_f`, s.
+    pub duration: f64,
+    /// `ε(t_f) = θ_R(t_f) − θ_Rf`, rad (taken where the trial stopped, for a miss).
+    pub epsilon: f64,
+    /// How the trial ended.
+    pub end: TrialEnd,
+}
+
+/// The shooting's report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShootingReport {
+    /// Every duration found, s.
+    pub roots: Vec<f64>,
+    /// ε at the solution, rad.
+    pub residual: f64,
+    /// Iterations on the smallest root.
+    pub iterations: usize,
+    /// Trial durations scanned.
+    pub scan_points: usize,
+}
+
+/// A solved DSP.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solution {
+    /// The validated inputs.
+    pub params: Params,
+    /// `t_f`, s.
+    pub duration: f64,
+    /// How it was found.
+    pub shooting: ShootingReport,
+    /// Summary figures.
+    pub summary: Summary,
+    /// Constraint checks.
+    pub constraints: Constraints,
+    /// `V_f − V_i`, m/s (eq. 27–29; the heights match by construction).
+    pub speed_mismatch: f64,
+    /// The time series.
+    pub trajectory: Vec<Instant>,
+    /// The ε(t_f) curve, if asked for.
+    pub epsilon_curve: Vec<EpsilonPoint>,
+}
+
+/// Sub-points per integration step at which signals are sampled to find their zeros and extrema.
+const PROBES_PER_STEP: usize = 8;
+
+/// Solves the DSP for `params`.
+pub fn solve(
+    params: &Params,
+    numerics: &Numerics,
+    options: SolveOptions,
+) -> Result<Solution, NoDsp> {
+    let model = Model::new(*params);
+    let shooting = shoot(&model, numerics)?;
+    let duration = shooting.solution.duration;
+    let reader = Reader {
+        model: &model,
+        duration,
+        solution: &shooting.solution.solution,
+    };
+    let end_state = shooting.solution.final_state;
+    let probes = reader.probe_times();
+
+    let start = reader.instant_of(0.0, &reader.state(0.0));
+    let end = reader.instant_of(duration, &end_state);
+    let force_rear_min = reader.extremum(&probes, |i| i.force_rear, false);
+    let force_rear_max = reader.extremum(&probes, |i| i.force_rear, true);
+
+    let work = reader.work(&probes, &end_state);
+    let speed_start = model.hip_velocity_start.abs();
+    let speed_end = end.speed;
+    let displacement = model.hip_end - model.hip_start;
+    let kinetic_energy_change =
+        0.5 * params.mass * (speed_end * speed_end - speed_start * speed_start);
+
+    let summary = Summary {
+        force_rear_start: start.force_rear,
+        force_rear_end: end.force_rear,
+        force_rear_min: force_rear_min.1.min(start.force_rear).min(end.force_rear),
+        force_rear_max: force_rear_max.1.max(start.force_rear).max(end.force_rear),
+        force_front_end: params.front_force_end,
+        force_rear_fit: line_fit(duration, &end_state),
+        theta_rear_end: end.theta_rear,
+        theta_front_start: params.theta_front_start(),
+        theta_dot_front_end: end.theta_dot_front,
+        displacement,
+        speed_start,
+        speed_end,
+        speed_mean: displacement / duration,
+        work,
+        kinetic_energy_change,
+    };
+    let constraints = reader.constraints(&probes);
+
+    let trajectory = (0..options.samples)
+        .map(|k| {
+            if k + 1 == options.samples {
+                end
+            } else {
+                let t = duration * k as f64 / (options.samples - 1) as f64;
+                reader.instant_of(t, &reader.state(t))
+            }
+        })
+        .collect();
+    let epsilon_curve = epsilon_curve(&model, numerics, duration, options.epsilon_curve);
+
+    Ok(Solution {
+        params: *params,
+        duration,
+        shooting: ShootingReport {
+            roots: shooting.roots,
+            residual: shooting.residual,
+            iterations: shooting.iterations,
+            scan_points: shooting.scan.len(),
+        },
+        summary,
+        constraints,
+        speed_mismatch: speed_end - speed_start,
+        trajectory,
+        epsilon_curve,
+    })
+}
+
+/// The paper's ε(t_f) curve: `count` trials evenly spaced from `duration_min` to
+/// `min(duration_max, 2 t_f)`, so the root sits inside the window.
+pub fn epsilon_curve(
+    model: &Model,
+    numerics: &Numerics,
+    duration: f64,
+    count: usize,
+) -> Vec<EpsilonPoint> {
+    if count == 0 {
+        return Vec::new();
+    }
+    let lo = numerics.duration_min;
+    let hi = numerics
+        .duration_max
+        .min(2.0 * duration)
+        .max(lo * 1.000_001);
+    let theta_end = model.params.theta_rear_end();
+    (0..count)
+        .map(|k| {
+            let d = if count == 1 {
+                duration
+            } else {
+                lo + (hi - lo) * k as f64 / (count - 1) as f64
+            };
+            let trial = full_trial(model, numerics, d);
+            let x = trial.final_state[component::X];
+            EpsilonPoint {
+                duration: d,
+                epsilon: (-x / model.params.hip_height).atan() - theta_end,
+                end: trial.end,
+            }
+        })
+        .collect()
+}
+
+/// The continuous solution of the converged trial, read as MODEL.md §5 quantities.
+struct Reader<'a> {
+    model: &'a Model,
+    duration: f64,
+    solution: &'a DenseSolution,
+}
+
+impl Reader<'_> {
+    fn state(&self, t: f64) -> State<FULL> {
+        self.solution.eval(t)
+    }
+
+    fn instant_of(&self, t: f64, y: &State<FULL>) -> Instant {
+        self.model
+            .instant(t, y[component::X], y[component::V], self.duration)
+    }
+
+    fn instant(&self, t: f64) -> Instant {
+        self.instant_of(t, &self.state(t))
+    }
+
+    /// Times at which to sample a signal: every step's ends and interior sub-points.
+    fn probe_times(&self) -> Vec<f64> {
+        let mut times = vec![0.0];
+        for s in self.solution.segments() {
+            let (a, b) = (s.t_start(), s.t_end());
+            for k in 1..=PROBES_PER_STEP {
+                times.push(a + (b - a) * k as f64 / PROBES_PER_STEP as f64);
+            }
+        }
+        if let Some(last) = times.last_mut() {
+            *last = self.duration;
+        }
+        times
+    }
+
+    /// The least (or greatest) value of `g` over the DSP: the best probe, refined by
+    /// golden-section search between its neighbours. Returns `(time, value)`.
+    fn extremum(&self, probes: &[f64], g: impl Fn(&Instant) -> f64, maximize: bool) -> (f64, f64) {
+        let sign = if maximize { -1.0 } else { 1.0 };
+        let h = |t: f64| sign * g(&self.instant(t));
+        let values: Vec<f64> = probes.iter().map(|t| h(*t)).collect();
+        let (k, _) = values
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .expect("at least two probes");
+        let lo = probes[k.saturating_sub(1)];
+        let hi = probes[(k + 1).min(probes.len() - 1)];
+        let (t, v) = golden_section(&h, lo, hi, probes[k], values[k]);
+        (t, sign * v)
+    }
+
+    /// The times in `(0, t_f)` where `g` changes sign, located to a few ulps.
+    fn zeros(&self, probes: &[f64], g: impl Fn(f64) -> f64) -> Vec<f64> {
+        let mut zeros = Vec::new();
+        let mut previous = (probes[0], g(probes[0]));
+        for &t in &probes[1..] {
+            let v = g(t);
+            let (ta, va) = previous;
+            if va != 0.0 && v != 0.0 && va.signum() != v.signum() {
+                let tol = 4.0 * f64::EPSILON * t;
+                if let Ok(r) = brent(&g, ta, t, va, v, tol, 200) {
+                    zeros.push(r.x);
+                }
+            } else if v == 0.0 && t < self.duration {
+                zeros.push(t);
+            }
+            previous = (t, v);
+        }
+        zeros
+    }
+
+    /// Splits the integral of a power into its positive and negative parts at the power's zeros;
+    /// the integral itself is a component of the integrated state.
+    fn split(
+        &self,
+        probes: &[f64],
+        power: impl Fn(f64) -> f64,
+        integral: impl Fn(&State<FULL>) -> f64,
+        end: &State<FULL>,
+    ) -> WorkSplit {
+        let mut cuts = vec![0.0];
+        cuts.extend(self.zeros(probes, power));
+        let mut values: Vec<f64> = cuts.iter().map(|t| integral(&self.state(*t))).collect();
+        values[0] = 0.0;
+        values.push(integral(end));
+        let mut split = WorkSplit {
+            net: integral(end),
+            ..WorkSplit::default()
+        };
+        for w in values.windows(2) {
+            let increment = w[1] - w[0];
+            if increment > 0.0 {
+                split.positive += increment;
+            } else {
+                split.negative += increment;
+            }
+        }
+        split
+    }
+
+    fn work(&self, probes: &[f64], end: &State<FULL>) -> Work {
+        use component::{WORK_FRONT, WORK_REAR};
+        let rear = self.split(
+            probes,
+            |t| self.instant(t).power_rear,
+            |y| y[WORK_REAR],
+            end,
+        );
+        let front = self.split(
+            probes,
+            |t| self.instant(t).power_front,
+            |y| y[WORK_FRONT],
+            end,
+        );
+        let combined_limbs = self.split(
+            probes,
+            |t| {
+                let i = self.instant(t);
+                i.power_rear + i.power_front
+            },
+            |y| y[WORK_REAR] + y[WORK_FRONT],
+            end,
+        );
+        Work {
+            rear,
+            front,
+            total: WorkSplit {
+                positive: rear.positive + front.positive,
+                negative: rear.negative + front.negative,
+                net: rear.net + front.net,
+            },
+            combined_limbs,
+        }
+    }
+
+    fn constraints(&self, probes: &[f64]) -> Constraints {
+        let p = &self.model.params;
+        let (time, min_normal) = self.extremum(probes, |i| i.normal_rear, false);
+        let margin = min_normal - p.min_normal_force;
+        let unilateral = Unilateral {
+            ok: margin >= 0.0,
+            min_normal_force: min_normal,
+            leg: Leg::Rear,
+            time,
+            threshold: p.min_normal_force,
+            margin,
+        };
+
+        // |F_t| / F_n = |tan θ| wherever the leg is loaded; the rear only while it pushes, the
+        // front from touchdown on (its first newton already needs μ ≥ |tan θ_F|) if it carries
+        // any force at all.
+        let rear = self.extremum(
+            probes,
+            |i| {
+                if i.normal_rear > 0.0 {
+                    i.theta_rear.tan().abs()
+                } else {
+                    f64::NEG_INFINITY
+                }
+            },
+            true,
+        );
+        let front = if p.front_force_end > 0.0 {
+            self.extremum(probes, |i| i.theta_front.tan().abs(), true)
+        } else {
+            (0.0, f64::NEG_INFINITY)
+        };
+        // A tie within rounding names the rear leg.
+        let (leg, (time, ratio)) = if rear.1 >= front.1 * (1.0 - 1e-9) {
+            (Leg::Rear, rear)
+        } else {
+            (Leg::Front, front)
+        };
+        let ratio = ratio.max(0.0);
+        let friction = Friction {
+            ok: ratio <= p.friction_coefficient,
+            max_ratio: ratio,
+            leg,
+            time: if ratio > 0.0 { time } else { 0.0 },
+            coefficient: p.friction_coefficient,
+            margin: p.friction_coefficient - ratio,
+        };
+        let feasible = unilateral.ok && friction.ok;
+        let contact = if unilateral.ok {
+            format!(
+                "the rear leg never pulls (its normal force stays >= {:.4} N, at least {:.4} N)",
+                p.min_normal_force, min_normal
+            )
+        } else {
+            format!(
+                "the rear leg's normal force falls to {:.4} N at t = {:.4} s, below the {:.4} N required",
+                min_normal, unilateral.time, p.min_normal_force
+            )
+        };
+        let slip = format!(
+            "friction needs mu >= {:.4} ({} leg), mu is {}",
+            ratio,
+            if leg == Leg::Rear { "rear" } else { "front" },
+            p.friction_coefficient
+        );
+        Constraints {
+            feasible,
+            unilateral,
+            friction,
+            verdict: format!(
+                "{}: {contact}; {slip}",
+                if feasible { "feasible" } else { "infeasible" }
+            ),
+        }
+    }
+}
+
+/// The continuous least-squares line through `F_R` over `[0, T]` from `∫F_R`, `∫tF_R`, `∫F_R²`.
+fn line_fit(duration: f64, end: &State<FULL>) -> LineFit {
+    let t = duration;
+    let (i0, i1, i2) = (
+        end[component::FORCE_INTEGRAL],
+        end[component::FORCE_MOMENT],
+        end[component::FORCE_SQUARE],
+    );
+    // Normal equations with ∫1 = T, ∫t = T²/2, ∫t² = T³/3; their determinant is T⁴/12.
+    let (s0, s1, s2) = (t, t * t / 2.0, t * t * t / 3.0);
+    let det = s2 * s0 - s1 * s1;
+    let slope = (s0 * i1 - s1 * i0) / det;
+    let intercept = (s2 * i0 - s1 * i1) / det;
+    let total = i2 - i0 * i0 / t;
+    let residual = (i2 - slope * i1 - intercept * i0).max(0.0);
+    let r2 = if total > 0.0 {
+        1.0 - residual / total
+    } else {
+        1.0
+    };
+    LineFit {
+        slope,
+        intercept,
+        r2,
+        adjusted_r2: r2,
+    }
+}
+
+/// Golden-section minimisation of `h` on `[lo, hi]`, given an interior probe `(t, v)`.
+fn golden_section(h: &impl Fn(f64) -> f64, lo: f64, hi: f64, t: f64, v: f64) -> (f64, f64) {
+    const INV_PHI: f64 = 0.618_033_988_749_894_8;
+    let (mut a, mut b) = (lo, hi);
+    let mut best = (t, v);
+    let mut c = b - INV_PHI * (b - a);
+    let mut d = a + INV_PHI * (b - a);
+    let (mut fc, mut fd) = (h(c), h(d));
+    for _ in 0..80 {
+        if (b - a).abs() <= 4.0 * f64::EPSILON * b.abs().max(1e-300) {
+            break;
+        }
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - INV_PHI * (b - a);
+            fc = h(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + INV_PHI * (b - a);
+            fd = h(d);
+        }
+    }
+    for (x, fx) in [(c, fc), (d, fd), (lo, h(lo)), (hi, h(hi))] {
+        if fx < best.1 {
+            best = (x, fx);
+        }
+    }
+    best
+}
