@@ -4,7 +4,7 @@
 use serde::Serialize;
 use utoipa::ToSchema;
 
-use crate::solver::{FieldError, ValidationErrors};
+use crate::solver::{FieldError, SolveError, ValidationErrors};
 
 /// One problem with one input field.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, ToSchema)]
@@ -64,9 +64,9 @@ pub enum ApiError {
     /// The solver pool is full (503).
     #[error("the service is at its limit of concurrent solver work; retry shortly")]
     Busy,
-    /// The work ran past its deadline (503).
-    #[error("the computation exceeded the deadline of {0} ms")]
-    Deadline(u64),
+    /// The work ran past its deadline (503); the deadline in ms, when known.
+    #[error("the computation exceeded the service's deadline{}", .0.map(|ms| format!(" of {ms} ms")).unwrap_or_default())]
+    Deadline(Option<u64>),
     /// A route that does not exist (404).
     #[error("no such resource")]
     NotFound,
@@ -82,6 +82,15 @@ pub enum ApiError {
     /// Something went wrong inside; the detail is logged, not sent (500).
     #[error("internal error")]
     Internal,
+}
+
+impl From<SolveError> for ApiError {
+    fn from(e: SolveError) -> Self {
+        match e {
+            SolveError::NoDsp(reason) => ApiError::NoDsp(reason),
+            SolveError::DeadlineExceeded => ApiError::Deadline(None),
+        }
+    }
 }
 
 impl From<ValidationErrors> for ApiError {

@@ -10,7 +10,34 @@ use sha2::{Digest, Sha256};
 
 use super::error::ApiError;
 use super::types::{DEFAULT_SAMPLES, MetaDto, SolveRequest, SolveResponse};
-use crate::solver::{self, FieldError, Numerics, Params, SolveOptions, ValidationErrors};
+use crate::solver::{self, Deadline, FieldError, Numerics, Params, SolveOptions, ValidationErrors};
+
+/// A decoded, validated request, ready to run on a blocking thread. The HTTP layer is generic
+/// over this: one pipeline (cache by `hash`, deadline, `spawn_blocking(run)`) serves every
+/// endpoint.
+pub trait Prepared: Send + Sync + 'static {
+    /// The response body.
+    type Response: Serialize + Send + Sync + 'static;
+    /// SHA-256 of the canonical request: the cache key and the ETag.
+    fn hash(&self) -> &str;
+    /// Sets the moment the solver gives up.
+    fn set_deadline(&mut self, deadline: Deadline);
+    /// Does the work.
+    fn run(&self) -> Result<Self::Response, ApiError>;
+}
+
+impl Prepared for PreparedSolve {
+    type Response = SolveResponse;
+    fn hash(&self) -> &str {
+        &self.hash
+    }
+    fn set_deadline(&mut self, deadline: Deadline) {
+        self.numerics.deadline = deadline;
+    }
+    fn run(&self) -> Result<SolveResponse, ApiError> {
+        run_solve(self)
+    }
+}
 
 /// Limits on the size of one request's work.
 pub mod limits {
@@ -171,8 +198,7 @@ pub fn run_solve(prepared: &PreparedSolve) -> Result<SolveResponse, ApiError> {
     let meta = meta(prepared.hash.clone());
     match prepared.periodic {
         None => {
-            let solution = solver::solve(&prepared.params, &prepared.numerics, prepared.options)
-                .map_err(|e| ApiError::NoDsp(e.0))?;
+            let solution = solver::solve(&prepared.params, &prepared.numerics, prepared.options)?;
             Ok(SolveResponse::new(&solution, meta, None))
         }
         Some(parameter) => {
@@ -182,8 +208,7 @@ pub fn run_solve(prepared: &PreparedSolve) -> Result<SolveResponse, ApiError> {
                 parameter,
                 &prepared.numerics,
                 prepared.options,
-            )
-            .map_err(|e| ApiError::NoDsp(e.0))?;
+            )?;
             Ok(SolveResponse::new(
                 &periodic.solution,
                 meta,

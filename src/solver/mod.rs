@@ -14,8 +14,9 @@ pub mod shooting;
 pub mod solution;
 
 pub use model::{Instant, Model};
+pub use params::Deadline;
 pub use params::{
     FieldError, FrontForceEnd, Numerics, NumericsInput, Params, ParamsInput, ValidationErrors,
 };
-pub use shooting::{NoDsp, TrialEnd};
+pub use shooting::{SolveError, TrialEnd};
 pub use solution::{Solution, SolveOptions, solve};

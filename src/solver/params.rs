@@ -378,6 +378,33 @@ impl Default for NumericsInput {
 /// Trial durations of the default scan.
 pub const DEFAULT_SCAN_POINTS: usize = 48;
 
+/// A moment after which the solver abandons its work; `Deadline::default()` never comes.
+/// The solver checks it between trial integrations (each one is bounded by
+/// [`crate::solver::integrator::MAX_STEPS`]), so a deadline stops runaway work on its own thread.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Deadline(Option<std::time::Instant>);
+
+impl Deadline {
+    /// A deadline `after` from now.
+    pub fn after(after: std::time::Duration) -> Self {
+        Deadline(std::time::Instant::now().checked_add(after))
+    }
+
+    /// Whether it has passed.
+    pub fn expired(&self) -> bool {
+        self.0.is_some_and(|d| std::time::Instant::now() >= d)
+    }
+
+    /// `Err(DeadlineExceeded)` once it has passed.
+    pub fn check(&self) -> Result<(), crate::solver::SolveError> {
+        if self.expired() {
+            Err(crate::solver::SolveError::DeadlineExceeded)
+        } else {
+            Ok(())
+        }
+    }
+}
+
 /// Validated numerical settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Numerics {
@@ -391,6 +418,8 @@ pub struct Numerics {
     pub duration_max: f64,
     /// Trial durations in the scan.
     pub scan_points: usize,
+    /// When to give up (not part of the request: set by the caller).
+    pub deadline: Deadline,
 }
 
 impl Numerics {
@@ -428,6 +457,7 @@ impl Numerics {
             duration_min: input.duration_min,
             duration_max: input.duration_max,
             scan_points: input.scan_points,
+            deadline: Deadline::default(),
         })
     }
 }

@@ -8,7 +8,7 @@
 use super::model::Model;
 use super::params::{Numerics, Parameter, Params, ParamsInput};
 use super::roots::brent;
-use super::shooting::{NoDsp, component, shoot};
+use super::shooting::{SolveError, component, shoot};
 use super::solution::{Solution, SolveOptions, solve};
 
 /// The input a periodic solve varies: one that changes the motion.
@@ -55,9 +55,9 @@ pub fn solve_periodic(
     parameter: PeriodicParameter,
     numerics: &Numerics,
     options: SolveOptions,
-) -> Result<Periodic, NoDsp> {
+) -> Result<Periodic, SolveError> {
     let parameter = parameter.0;
-    let base = Params::parse(input).map_err(|e| NoDsp(e.to_string()))?;
+    let base = Params::parse(input).map_err(|e| SolveError::NoDsp(e.to_string()))?;
     let start = parameter.get(&base);
     let at = |value: f64| -> Option<Params> {
         let mut i = *input;
@@ -71,14 +71,15 @@ pub fn solve_periodic(
         let s = shoot(&model, numerics).ok()?;
         Some(s.solution.final_state[component::V].abs() - model.hip_velocity_start.abs())
     };
+    numerics.deadline.check()?;
     let g0 = mismatch(start).ok_or_else(|| {
-        NoDsp(format!(
+        SolveError::NoDsp(format!(
             "no periodic DSP: the inputs have no DSP at {} = {start}",
             parameter.name()
         ))
     })?;
     let bracket = find_bracket(&mismatch, parameter, start, g0).ok_or_else(|| {
-        NoDsp(format!(
+        SolveError::NoDsp(format!(
             "no periodic DSP found by varying {} from {start} within its range ({}): \
              V_f - V_i keeps the sign it has there ({g0:+.6} m/s)",
             parameter.name(),
@@ -99,11 +100,12 @@ pub fn solve_periodic(
     .ok()
     .filter(|r| r.fx.is_finite())
     .ok_or_else(|| {
-        NoDsp(format!(
+        SolveError::NoDsp(format!(
             "no periodic DSP: the search on {} between {a} and {b} met inputs with no DSP",
             parameter.name()
         ))
     })?;
+    numerics.deadline.check()?;
     let params = at(root.x).expect("the root lies in the range");
     let solution = solve(&params, numerics, options)?;
     Ok(Periodic {

@@ -329,10 +329,21 @@ pub struct Shooting {
     pub scan: Vec<ScanPoint>,
 }
 
-/// No DSP exists for these inputs; the reason says which inputs and what would work.
+/// Why a solve gave no DSP.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct NoDsp(pub String);
+pub enum SolveError {
+    /// No DSP exists for these inputs; the reason says which inputs and what would work.
+    #[error("{0}")]
+    NoDsp(String),
+    /// The work passed its deadline ([`Numerics::deadline`]) and was abandoned.
+    #[error("the computation passed its deadline")]
+    DeadlineExceeded,
+}
+
+#[allow(non_snake_case)]
+fn NoDsp(reason: String) -> SolveError {
+    SolveError::NoDsp(reason)
+}
 
 /// The scan's trial durations: `count` points spaced geometrically from `min` to `max`.
 pub fn scan_durations(numerics: &Numerics) -> impl Iterator<Item = f64> {
@@ -352,7 +363,7 @@ pub fn scan_durations(numerics: &Numerics) -> impl Iterator<Item = f64> {
 }
 
 /// Runs the search of MODEL.md §4.
-pub fn shoot(model: &Model, numerics: &Numerics) -> Result<Shooting, NoDsp> {
+pub fn shoot(model: &Model, numerics: &Numerics) -> Result<Shooting, SolveError> {
     let p = &model.params;
     let min_separation = p.min_foot_separation();
     if p.foot_separation <= min_separation {
@@ -364,9 +375,11 @@ pub fn shoot(model: &Model, numerics: &Numerics) -> Result<Shooting, NoDsp> {
         )));
     }
 
-    let scan: Vec<ScanPoint> = scan_durations(numerics)
-        .map(|d| scan_trial(model, numerics, d))
-        .collect();
+    let mut scan = Vec::with_capacity(numerics.scan_points);
+    for d in scan_durations(numerics) {
+        numerics.deadline.check()?;
+        scan.push(scan_trial(model, numerics, d));
+    }
 
     let mut roots = Vec::new();
     let mut best: Option<(FullTrial, usize)> = None;
@@ -379,7 +392,7 @@ pub fn shoot(model: &Model, numerics: &Numerics) -> Result<Shooting, NoDsp> {
         if s_lo != 0.0 && s_lo * s_hi > 0.0 {
             continue;
         }
-        if let Some((trial, iterations)) = converge(model, numerics, lo, hi) {
+        if let Some((trial, iterations)) = converge(model, numerics, lo, hi)? {
             roots.push(trial.duration);
             if best.is_none() {
                 best = Some((trial, iterations));
@@ -409,7 +422,10 @@ fn converge(
     numerics: &Numerics,
     lo: ScanPoint,
     hi: ScanPoint,
-) -> Option<(FullTrial, usize)> {
+) -> Result<Option<(FullTrial, usize)>, SolveError> {
+    let (Some(f_lo), Some(f_hi)) = (lo.sign, hi.sign) else {
+        return Ok(None);
+    };
     let start = match hi.end {
         TrialEnd::Crossed(t) if t > lo.duration && t < hi.duration => t,
         _ => (lo.duration * hi.duration).sqrt(),
@@ -417,13 +433,19 @@ fn converge(
     let bracket = Bracket {
         lo: lo.duration,
         hi: hi.duration,
-        f_lo: lo.sign?,
-        f_hi: hi.sign?,
+        f_lo,
+        f_hi,
     };
     let mut last: Option<FullTrial> = None;
+    let mut expired = false;
     let xtol = (numerics.rtol * 1e-3).max(1e-15) * hi.duration;
     let root = safeguarded_newton(
         |d| {
+            if numerics.deadline.expired() {
+                // Stop the iteration: a zero ends it at once.
+                expired = true;
+                return (0.0, None);
+            }
             let trial = full_trial(model, numerics, d);
             let out = (trial.miss, trial.derivative);
             last = Some(trial);
@@ -433,13 +455,18 @@ fn converge(
         start,
         xtol,
         100,
-    )
-    .ok()?;
+    );
+    if expired {
+        return Err(SolveError::DeadlineExceeded);
+    }
+    let Ok(root) = root else {
+        return Ok(None);
+    };
     let trial = match last {
         Some(t) if t.duration == root.x => t,
         _ => full_trial(model, numerics, root.x),
     };
-    matches!(trial.end, TrialEnd::Reached).then_some((trial, root.iterations))
+    Ok(matches!(trial.end, TrialEnd::Reached).then_some((trial, root.iterations)))
 }
 
 /// Says why no duration in the search interval is a DSP, and what might give one.
@@ -558,7 +585,7 @@ mod tests {
         )
         .unwrap_err();
         assert!(
-            err.0
+            err.to_string()
                 .contains("foot_separation 0.6 m is below the 0.6498 m that these leg angles need"),
             "{err}"
         );
@@ -574,7 +601,7 @@ mod tests {
             &Numerics::default(),
         )
         .unwrap_err();
-        assert!(err.0.contains("turns back"), "{err}");
+        assert!(err.to_string().contains("turns back"), "{err}");
     }
 
     #[test]
@@ -584,7 +611,10 @@ mod tests {
             ..Numerics::default()
         };
         let err = shoot(&paper(), &n).unwrap_err();
-        assert!(err.0.contains("lower numerics.duration_min"), "{err}");
+        assert!(
+            err.to_string().contains("lower numerics.duration_min"),
+            "{err}"
+        );
     }
 
     #[test]
@@ -594,6 +624,9 @@ mod tests {
             ..Numerics::default()
         };
         let err = shoot(&paper(), &n).unwrap_err();
-        assert!(err.0.contains("raise numerics.duration_max"), "{err}");
+        assert!(
+            err.to_string().contains("raise numerics.duration_max"),
+            "{err}"
+        );
     }
 }

@@ -6,7 +6,7 @@ use super::integrator::State;
 use super::model::{Instant, Model};
 use super::params::{Numerics, Params};
 use super::roots::brent;
-use super::shooting::{DenseSolution, FULL, NoDsp, TrialEnd, component, full_trial, shoot};
+use super::shooting::{DenseSolution, FULL, SolveError, TrialEnd, component, full_trial, shoot};
 
 /// What to return besides the summary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -202,7 +202,7 @@ pub fn solve(
     params: &Params,
     numerics: &Numerics,
     options: SolveOptions,
-) -> Result<Solution, NoDsp> {
+) -> Result<Solution, SolveError> {
     let model = Model::new(*params);
     let shooting = shoot(&model, numerics)?;
     let duration = shooting.solution.duration;
