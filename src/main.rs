@@ -1,5 +1,5 @@
-//! The command line: `double-support solve` (and, as they land, `serve`, `sweep`, `phase-plane`,
-//! `openapi`). Each request command reads a request body (API.md) from standard input or
+//! The command line: `double-support serve` (the default), `solve`, `openapi`, `healthcheck`
+//! (and, as they land, `sweep`, `phase-plane`). Each request command reads a request body (API.md) from standard input or
 //! `--input FILE`, prints the response JSON on standard output, or the problem JSON on standard
 //! error with a non-zero exit.
 
@@ -8,24 +8,39 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use double_support::api::ApiError;
+use double_support::api::config::ServeArgs;
 use double_support::api::service;
+use double_support::api::{ApiError, openapi, server};
 
 #[derive(Parser)]
 #[command(
     name = "double-support",
     version,
-    about = "The double-support phase of walking, solved by shooting (MODEL.md)"
+    about = "The double-support phase of walking, solved by shooting (MODEL.md)",
+    args_conflicts_with_subcommands = true
 )]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    /// With no subcommand: `serve` with these settings.
+    #[command(flatten)]
+    serve: ServeArgs,
 }
 
 #[derive(Subcommand)]
 enum Command {
     /// Solve one DSP: reads a /solve request body, prints the /solve response.
     Solve(Io),
+    /// Serve the HTTP API (the default when no subcommand is given).
+    Serve(ServeArgs),
+    /// Print the OpenAPI document (the checked-in openapi/openapi.json).
+    Openapi,
+    /// Exit 0 when the service at --address answers GET /healthz with 200 (for containers).
+    Healthcheck {
+        /// The service's address.
+        #[arg(long, default_value = "127.0.0.1:8080")]
+        address: std::net::SocketAddr,
+    },
 }
 
 #[derive(Args)]
@@ -87,7 +102,13 @@ impl Io {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
+    match cli.command.unwrap_or(Command::Serve(cli.serve)) {
         Command::Solve(io) => io.run(|body| service::run_solve(&service::prepare_solve(body)?)),
+        Command::Serve(args) => server::serve(args),
+        Command::Openapi => {
+            print!("{}", openapi::spec_json());
+            ExitCode::SUCCESS
+        }
+        Command::Healthcheck { address } => server::healthcheck(address),
     }
 }
