@@ -1,0 +1,136 @@
+//! The real binary over a real socket: `double-support --bind 127.0.0.1:0` serves, prints the
+//! address it bound, answers HTTP, and exits 0 on SIGTERM.
+
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::TcpStream;
+use std::process::{Child, Command, Stdio};
+
+struct Server {
+    child: Child,
+    address: String,
+}
+
+impl Server {
+    fn start() -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_double-support"))
+            .args(["--bind", "127.0.0.1:0", "--log-format", "json"])
+            .env("RUST_LOG", "warn")
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("the binary starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .expect("the binary prints its address");
+        let address = line
+            .trim()
+            .strip_prefix("listening on http://")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_string();
+        Server { child, address }
+    }
+
+    /// One HTTP/1.1 exchange on a fresh connection: (status, head, body).
+    fn request(
+        &self,
+        method: &str,
+        path: &str,
+        headers: &[&str],
+        body: &str,
+    ) -> (u16, String, String) {
+        let mut stream = TcpStream::connect(&self.address).expect("connects");
+        let mut request = format!(
+            "{method} {path} HTTP/1.1\r\nHost: {}\r\nConnection: close\r\nContent-Length: {}\r\n",
+            self.address,
+            body.len()
+        );
+        for h in headers {
+            request.push_str(h);
+            request.push_str("\r\n");
+        }
+        request.push_str("\r\n");
+        request.push_str(body);
+        stream.write_all(request.as_bytes()).unwrap();
+        let mut raw = String::new();
+        stream.read_to_string(&mut raw).unwrap();
+        let (head, body) = raw.split_once("\r\n\r\n").expect("a complete response");
+        let status = head[9..12].parse().unwrap();
+        (status, head.to_ascii_lowercase(), body.to_string())
+    }
+
+    fn terminate(mut self) -> std::process::ExitStatus {
+        let pid = self.child.id().to_string();
+        let killed = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
+        assert!(killed.success());
+        self.child.wait().unwrap()
+    }
+}
+
+#[test]
+fn the_binary_serves_the_papers_case_over_a_socket_and_exits_cleanly_on_sigterm() {
+    let server = Server::start();
+    let json = ["Content-Type: application/json"];
+
+    let (status, head, body) = server.request("POST", "/solve", &json, "{}");
+    assert_eq!(status, 200, "{head}{body}");
+    assert!(head.contains("x-cache: miss"), "{head}");
+    let response: serde_json::Value = serde_json::from_str(&body).unwrap();
+    let duration = response["duration"].as_f64().unwrap();
+    assert!((duration - 0.11816).abs() < 1e-4, "duration {duration}");
+
+    let (status, head, again) = server.request("POST", "/solve", &json, "{}");
+    assert_eq!(status, 200);
+    assert!(head.contains("x-cache: hit"), "{head}");
+    assert_eq!(again, body);
+
+    let (status, head, _) = server.request("POST", "/solve", &json, "{");
+    assert_eq!(status, 400);
+    assert!(
+        head.contains("content-type: application/problem+json"),
+        "{head}"
+    );
+
+    let (status, _, problem) = server.request(
+        "POST",
+        "/solve",
+        &json,
+        r#"{"params": {"foot_separation": 0.6}}"#,
+    );
+    assert_eq!(status, 422);
+    assert!(problem.contains("foot_separation"), "{problem}");
+
+    let (status, _, health) = server.request("GET", "/healthz", &[], "");
+    assert_eq!((status, health.as_str()), (200, r#"{"status":"ok"}"#));
+    let (status, _, metrics) = server.request("GET", "/metrics", &[], "");
+    assert_eq!(status, 200);
+    assert!(
+        metrics.contains("double_support_cache_hits_total 1"),
+        "{metrics}"
+    );
+    let (status, _, spec) = server.request("GET", "/openapi.json", &[], "");
+    assert_eq!(status, 200);
+    assert!(spec.contains("\"/solve\""));
+
+    let exit = server.terminate();
+    assert!(exit.success(), "exit status {exit:?}");
+}
+
+#[test]
+fn the_healthcheck_subcommand_succeeds_against_a_running_server_and_fails_without_one() {
+    let server = Server::start();
+    let probe = Command::new(env!("CARGO_BIN_EXE_double-support"))
+        .args(["healthcheck", "--address", &server.address])
+        .status()
+        .unwrap();
+    assert!(probe.success());
+    let address = server.address.clone();
+    assert!(server.terminate().success());
+    let after = Command::new(env!("CARGO_BIN_EXE_double-support"))
+        .args(["healthcheck", "--address", &address])
+        .stderr(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(!after.success());
+}

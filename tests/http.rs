@@ -1,0 +1,540 @@
+//! The router, driven in-process with `tower::ServiceExt::oneshot`: every endpoint, every error
+//! class, the cache and its headers, CSV, and the checked-in spec's freshness.
+
+use std::time::Duration;
+
+use axum::Router;
+use axum::body::{Body, Bytes};
+use axum::http::{HeaderMap, Request, StatusCode, header};
+use axum::routing::post;
+use double_support::api::ApiError;
+use double_support::api::handlers::{Endpoint, answer};
+use double_support::api::openapi::spec_json;
+use double_support::api::router::{AppState, ServiceConfig, router};
+use double_support::api::service::Prepared;
+use double_support::solver::Deadline;
+use http_body_util::BodyExt;
+use serde_json::{Value, json};
+use tower::ServiceExt;
+
+fn app_with(config: ServiceConfig) -> (Router, AppState) {
+    let state = AppState::new(config);
+    (router(state.clone()), state)
+}
+
+fn app() -> Router {
+    app_with(ServiceConfig::default()).0
+}
+
+struct Answer {
+    status: StatusCode,
+    headers: HeaderMap,
+    body: Bytes,
+}
+
+impl Answer {
+    fn json(&self) -> Value {
+        serde_json::from_slice(&self.body).expect("a JSON body")
+    }
+    fn header(&self, name: &str) -> &str {
+        self.headers
+            .get(name)
+            .unwrap_or_else(|| panic!("no {name} header"))
+            .to_str()
+            .unwrap()
+    }
+}
+
+async fn send(app: &Router, request: Request<Body>) -> Answer {
+    let response = app.clone().oneshot(request).await.expect("infallible");
+    let status = response.status();
+    let headers = response.headers().clone();
+    let body = response.into_body().collect().await.unwrap().to_bytes();
+    Answer {
+        status,
+        headers,
+        body,
+    }
+}
+
+fn post_json(path: &str, body: impl Into<Body>) -> Request<Body> {
+    Request::post(path)
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(body.into())
+        .unwrap()
+}
+
+fn get(path: &str) -> Request<Body> {
+    Request::get(path).body(Body::empty()).unwrap()
+}
+
+fn assert_problem(answer: &Answer, status: u16, kind: &str) -> Value {
+    assert_eq!(answer.status.as_u16(), status, "{:?}", answer.body);
+    assert_eq!(answer.header("content-type"), "application/problem+json");
+    let problem = answer.json();
+    assert_eq!(problem["status"], status);
+    assert_eq!(
+        problem["type"],
+        format!("urn:double-support:problem:{kind}")
+    );
+    assert!(problem["title"].is_string());
+    assert!(problem["detail"].is_string());
+    problem
+}
+
+/// The paper's inputs, every one written out (API.md).
+fn papers_case_written_out() -> Value {
+    json!({
+        "params": {
+            "gravity": 10.0, "hip_height": 1.0, "mass": 70.0, "foot_separation": 0.8,
+            "theta_rear_start": -0.3141592653589793,
+            "theta_dot_rear_start": -1.0854,
+            "theta_front_end": 0.3141592653589793,
+            "front_force_end": 720.4126,
+            "min_normal_force": 0.0,
+            "friction_coefficient": 1.0
+        },
+        "numerics": { "rtol": 1e-10, "atol": 1e-12, "duration_min": 0.001, "duration_max": 5.0 },
+        "samples": 201
+    })
+}
+
+#[tokio::test]
+async fn solving_an_empty_object_gives_the_papers_case() {
+    let answer = send(&app(), post_json("/solve", "{}")).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(answer.header("content-type"), "application/json");
+    assert_eq!(answer.header("x-cache"), "miss");
+    let body = answer.json();
+    let duration = body["duration"].as_f64().unwrap();
+    assert!((duration - 0.11816).abs() < 1e-4, "duration {duration}");
+    assert_eq!(body["trajectory"]["t"].as_array().unwrap().len(), 201);
+    assert_eq!(body["constraints"]["feasible"], true);
+    let hash = body["meta"]["request_hash"].as_str().unwrap();
+    assert_eq!(answer.header("etag"), format!("\"{hash}\""));
+    assert_eq!(
+        answer.header("cache-control"),
+        "public, max-age=31536000, immutable"
+    );
+}
+
+#[tokio::test]
+async fn a_repeated_request_is_a_cache_hit_with_the_same_bytes() {
+    let app = app();
+    let first = send(&app, post_json("/solve", r#"{"samples": 11}"#)).await;
+    let second = send(&app, post_json("/solve", r#"{"samples": 11}"#)).await;
+    assert_eq!(first.header("x-cache"), "miss");
+    assert_eq!(second.header("x-cache"), "hit");
+    assert_eq!(first.body, second.body);
+    assert_eq!(first.header("etag"), second.header("etag"));
+}
+
+#[tokio::test]
+async fn an_empty_object_and_the_papers_values_written_out_are_one_cache_entry() {
+    let app = app();
+    let empty = send(&app, post_json("/solve", "{}")).await;
+    let written = send(
+        &app,
+        post_json("/solve", papers_case_written_out().to_string()),
+    )
+    .await;
+    assert_eq!(empty.status, StatusCode::OK);
+    assert_eq!(written.status, StatusCode::OK);
+    assert_eq!(written.header("x-cache"), "hit");
+    assert_eq!(empty.header("etag"), written.header("etag"));
+    assert_eq!(empty.body, written.body);
+}
+
+#[tokio::test]
+async fn if_none_match_with_the_etag_is_answered_304_without_a_body() {
+    let app = app();
+    let first = send(&app, post_json("/solve", "{}")).await;
+    let etag = first.header("etag").to_string();
+    let request = Request::post("/solve")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::IF_NONE_MATCH, &etag)
+        .body(Body::from("{}"))
+        .unwrap();
+    let again = send(&app, request).await;
+    assert_eq!(again.status, StatusCode::NOT_MODIFIED);
+    assert_eq!(again.header("etag"), etag);
+    assert!(again.body.is_empty());
+    let other = Request::post("/solve")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::IF_NONE_MATCH, "\"not-this-one\"")
+        .body(Body::from("{}"))
+        .unwrap();
+    assert_eq!(send(&app, other).await.status, StatusCode::OK);
+}
+
+#[tokio::test]
+async fn concurrent_identical_requests_are_computed_once() {
+    // One permit: were each request computed, the others would find the pool full (503).
+    let (app, _state) = app_with(ServiceConfig {
+        concurrency: 1,
+        ..ServiceConfig::default()
+    });
+    let tasks: Vec<_> = (0..8)
+        .map(|_| {
+            let app = app.clone();
+            tokio::spawn(async move { send(&app, post_json("/solve", r#"{"samples": 7}"#)).await })
+        })
+        .collect();
+    let mut misses = 0;
+    for task in tasks {
+        let answer = task.await.unwrap();
+        assert_eq!(answer.status, StatusCode::OK);
+        if answer.header("x-cache") == "miss" {
+            misses += 1;
+        }
+    }
+    assert_eq!(misses, 1);
+    let metrics = send(&app, get("/metrics")).await;
+    let text = String::from_utf8(metrics.body.to_vec()).unwrap();
+    assert!(
+        text.contains("double_support_cache_misses_total 1\n"),
+        "{text}"
+    );
+    assert!(
+        text.contains("double_support_cache_hits_total 7\n"),
+        "{text}"
+    );
+}
+
+#[tokio::test]
+async fn malformed_json_is_a_400_problem() {
+    let answer = send(&app(), post_json("/solve", r#"{"params": "#)).await;
+    let problem = assert_problem(&answer, 400, "malformed-json");
+    assert!(
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .contains("malformed JSON")
+    );
+}
+
+#[tokio::test]
+async fn a_body_over_one_mebibyte_is_a_413_problem() {
+    let mut body = vec![b' '; (1 << 20) + 1];
+    body[0] = b'{';
+    body[(1 << 20) - 1] = b'}';
+    let answer = send(&app(), post_json("/solve", body)).await;
+    assert_problem(&answer, 413, "too-large");
+}
+
+#[tokio::test]
+async fn invalid_fields_are_a_422_naming_each_field() {
+    let answer = send(
+        &app(),
+        post_json(
+            "/solve",
+            r#"{"params": {"mass": -1, "foot_separation": 0}, "samples": 1}"#,
+        ),
+    )
+    .await;
+    let problem = assert_problem(&answer, 422, "invalid-input");
+    let fields: Vec<&str> = problem["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["field"].as_str().unwrap())
+        .collect();
+    assert!(fields.contains(&"params.mass"), "{fields:?}");
+    assert!(fields.contains(&"params.foot_separation"), "{fields:?}");
+    assert!(fields.contains(&"samples"), "{fields:?}");
+}
+
+#[tokio::test]
+async fn an_unknown_field_is_a_422_naming_it() {
+    let answer = send(&app(), post_json("/solve", r#"{"params": {"weight": 70}}"#)).await;
+    let problem = assert_problem(&answer, 422, "invalid-input");
+    assert_eq!(problem["errors"][0]["field"], "params.weight");
+}
+
+#[tokio::test]
+async fn inputs_without_a_dsp_are_a_422_that_says_why_and_is_cached() {
+    let app = app();
+    let body = r#"{"params": {"foot_separation": 0.6}}"#;
+    let first = send(&app, post_json("/solve", body)).await;
+    let problem = assert_problem(&first, 422, "no-dsp");
+    assert!(
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .contains("foot_separation"),
+        "{problem}"
+    );
+    assert!(problem.get("errors").is_none());
+    assert_eq!(first.header("x-cache"), "miss");
+    let second = send(&app, post_json("/solve", body)).await;
+    assert_eq!(second.header("x-cache"), "hit");
+    assert_eq!(first.body, second.body);
+    assert!(second.headers.get("etag").is_none());
+}
+
+#[tokio::test]
+async fn a_full_solver_pool_answers_503_with_retry_after_while_health_and_metrics_stay_up() {
+    let (app, state) = app_with(ServiceConfig {
+        concurrency: 1,
+        ..ServiceConfig::default()
+    });
+    let permit = state.permits().acquire_owned().await.unwrap();
+    let busy = send(&app, post_json("/solve", "{}")).await;
+    assert_problem(&busy, 503, "busy");
+    assert_eq!(busy.header("retry-after"), "1");
+    assert_eq!(send(&app, get("/healthz")).await.status, StatusCode::OK);
+    assert_eq!(send(&app, get("/readyz")).await.status, StatusCode::OK);
+    assert_eq!(send(&app, get("/metrics")).await.status, StatusCode::OK);
+    drop(permit);
+    let answer = send(&app, post_json("/solve", "{}")).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(answer.header("x-cache"), "miss");
+}
+
+#[tokio::test]
+async fn a_concurrency_of_zero_refuses_every_computation() {
+    let (app, _state) = app_with(ServiceConfig {
+        concurrency: 0,
+        ..ServiceConfig::default()
+    });
+    let answer = send(&app, post_json("/solve", "{}")).await;
+    assert_problem(&answer, 503, "busy");
+}
+
+#[tokio::test]
+async fn a_passed_deadline_is_a_503_deadline_problem_that_is_not_cached() {
+    let (app, _state) = app_with(ServiceConfig {
+        deadline: Duration::ZERO,
+        ..ServiceConfig::default()
+    });
+    let first = send(&app, post_json("/solve", "{}")).await;
+    let problem = assert_problem(&first, 503, "deadline");
+    assert!(
+        problem["detail"].as_str().unwrap().contains("0 ms"),
+        "{problem}"
+    );
+    let second = send(&app, post_json("/solve", "{}")).await;
+    assert_problem(&second, 503, "deadline");
+}
+
+/// A request whose solver panics, to check what the client sees.
+struct Panicking {
+    hash: String,
+}
+
+impl Prepared for Panicking {
+    type Response = Value;
+    fn hash(&self) -> &str {
+        &self.hash
+    }
+    fn set_deadline(&mut self, _deadline: Deadline) {}
+    fn run(&self) -> Result<Value, ApiError> {
+        panic!("secret internal detail");
+    }
+}
+
+impl Endpoint for Panicking {
+    const ROUTE: &'static str = "/panic";
+    fn prepare(_body: &[u8]) -> Result<Self, ApiError> {
+        Ok(Panicking {
+            hash: "panicking".into(),
+        })
+    }
+}
+
+#[tokio::test]
+async fn a_panic_in_the_solver_is_a_500_problem_without_internal_detail() {
+    let state = AppState::new(ServiceConfig::default());
+    let app = Router::new()
+        .route("/panic", post(answer::<Panicking>))
+        .with_state(state);
+    let answer = send(&app, post_json("/panic", "{}")).await;
+    assert_problem(&answer, 500, "internal");
+    let text = String::from_utf8(answer.body.to_vec()).unwrap();
+    assert!(!text.contains("secret"), "{text}");
+}
+
+#[tokio::test]
+async fn accept_text_csv_gives_the_trajectory_with_a_header_row_with_units() {
+    let request = Request::post("/solve")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::ACCEPT, "text/csv")
+        .body(Body::from(r#"{"samples": 5}"#))
+        .unwrap();
+    let answer = send(&app(), request).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(answer.header("content-type"), "text/csv; charset=utf-8");
+    assert!(answer.header("etag").ends_with("-csv\""));
+    let text = String::from_utf8(answer.body.to_vec()).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 6);
+    assert!(
+        lines[0].starts_with("t [s],theta_rear [rad],"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[0].contains("force_rear [N]"));
+    let columns = lines[0].split(',').count();
+    assert!(lines[1..].iter().all(|l| l.split(',').count() == columns));
+    let last_t: f64 = lines[5].split(',').next().unwrap().parse().unwrap();
+    assert!((last_t - 0.11816).abs() < 1e-4);
+}
+
+#[tokio::test]
+async fn an_accept_of_neither_json_nor_csv_is_a_406_problem() {
+    let request = Request::post("/solve")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::ACCEPT, "application/xml")
+        .body(Body::from("{}"))
+        .unwrap();
+    assert_problem(&send(&app(), request).await, 406, "not-acceptable");
+}
+
+#[tokio::test]
+async fn a_body_that_is_not_json_is_a_415_problem() {
+    let request = Request::post("/solve")
+        .header(header::CONTENT_TYPE, "text/plain")
+        .body(Body::from("{}"))
+        .unwrap();
+    assert_problem(&send(&app(), request).await, 415, "unsupported-media-type");
+}
+
+#[tokio::test]
+async fn an_unknown_route_is_a_404_problem_and_a_wrong_method_a_405_problem() {
+    let app = app();
+    assert_problem(&send(&app, get("/nowhere")).await, 404, "not-found");
+    let wrong = send(&app, get("/solve")).await;
+    assert_problem(&wrong, 405, "method-not-allowed");
+    assert_eq!(wrong.header("allow"), "POST");
+}
+
+#[tokio::test]
+async fn health_and_readiness_answer_ok_and_readiness_turns_503_on_shutdown() {
+    let (app, state) = app_with(ServiceConfig::default());
+    let health = send(&app, get("/healthz")).await;
+    assert_eq!(health.status, StatusCode::OK);
+    assert_eq!(health.json(), json!({"status": "ok"}));
+    assert_eq!(
+        send(&app, get("/readyz")).await.json(),
+        json!({"status": "ready"})
+    );
+    state.set_shutting_down();
+    let not_ready = send(&app, get("/readyz")).await;
+    assert_eq!(not_ready.status, StatusCode::SERVICE_UNAVAILABLE);
+    assert_eq!(not_ready.json(), json!({"status": "shutting_down"}));
+}
+
+#[tokio::test]
+async fn metrics_count_requests_by_route_and_status_and_solver_time() {
+    let app = app();
+    send(&app, post_json("/solve", "{}")).await;
+    send(&app, post_json("/solve", "{}")).await;
+    send(&app, post_json("/solve", "{")).await;
+    let answer = send(&app, get("/metrics")).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert!(
+        answer
+            .header("content-type")
+            .starts_with("text/plain; version=0.0.4")
+    );
+    let text = String::from_utf8(answer.body.to_vec()).unwrap();
+    for line in [
+        "double_support_http_requests_total{route=\"/solve\",status=\"200\"} 2\n",
+        "double_support_http_requests_total{route=\"/solve\",status=\"400\"} 1\n",
+        "double_support_http_request_duration_seconds_count{route=\"/solve\",status=\"200\"} 2\n",
+        "double_support_solver_duration_seconds_count{route=\"/solve\"} 1\n",
+        "double_support_cache_hits_total 1\n",
+        "double_support_cache_misses_total 1\n",
+    ] {
+        assert!(text.contains(line), "missing {line:?} in\n{text}");
+    }
+}
+
+#[tokio::test]
+async fn the_spec_and_the_swagger_ui_are_served() {
+    let app = app();
+    let spec = send(&app, get("/openapi.json")).await;
+    assert_eq!(spec.status, StatusCode::OK);
+    assert_eq!(spec.body, spec_json().as_bytes());
+    let docs = send(&app, get("/docs/")).await;
+    assert_eq!(docs.status, StatusCode::OK);
+    assert!(docs.header("content-type").starts_with("text/html"));
+    let config = send(&app, get("/docs/swagger-initializer.js")).await;
+    assert_eq!(config.status, StatusCode::OK);
+    let text = String::from_utf8(config.body.to_vec()).unwrap();
+    assert!(text.contains("/openapi.json"), "{text}");
+}
+
+#[tokio::test]
+async fn the_spec_documents_every_status_of_solve_with_problem_schemas() {
+    let spec: Value = serde_json::from_str(spec_json()).unwrap();
+    let responses = &spec["paths"]["/solve"]["post"]["responses"];
+    for status in [
+        "200", "304", "400", "406", "413", "415", "422", "500", "503",
+    ] {
+        assert!(responses.get(status).is_some(), "no {status} for /solve");
+    }
+    assert!(responses["422"]["content"]["application/problem+json"].is_object());
+    assert!(responses["200"]["content"]["text/csv"].is_object());
+    for path in ["/healthz", "/readyz", "/metrics", "/openapi.json"] {
+        assert!(spec["paths"][path]["get"].is_object(), "no {path}");
+    }
+}
+
+#[test]
+fn the_checked_in_spec_is_the_generated_one() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/openapi/openapi.json");
+    let checked_in = std::fs::read_to_string(path).unwrap_or_default();
+    assert!(
+        checked_in == spec_json(),
+        "openapi/openapi.json is stale: regenerate it with \
+         `cargo run -- openapi > openapi/openapi.json` and commit it"
+    );
+}
+
+#[tokio::test]
+async fn configured_cors_origins_are_allowed_and_others_are_not() {
+    let (app, _state) = app_with(ServiceConfig {
+        cors_origins: vec!["https://dashboard.example".into()],
+        ..ServiceConfig::default()
+    });
+    let allowed = Request::post("/solve")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::ORIGIN, "https://dashboard.example")
+        .body(Body::from("{}"))
+        .unwrap();
+    let answer = send(&app, allowed).await;
+    assert_eq!(
+        answer.header("access-control-allow-origin"),
+        "https://dashboard.example"
+    );
+    let other = Request::get("/healthz")
+        .header(header::ORIGIN, "https://elsewhere.example")
+        .body(Body::empty())
+        .unwrap();
+    assert!(
+        send(&app, other)
+            .await
+            .headers
+            .get("access-control-allow-origin")
+            .is_none()
+    );
+}
+
+#[tokio::test]
+async fn responses_are_compressed_when_the_client_accepts_gzip_and_carry_a_request_id() {
+    let request = Request::post("/solve")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::ACCEPT_ENCODING, "gzip")
+        .body(Body::from("{}"))
+        .unwrap();
+    let answer = send(&app(), request).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(answer.header("content-encoding"), "gzip");
+    assert!(!answer.header("x-request-id").is_empty());
+    let given = Request::get("/healthz")
+        .header("x-request-id", "abc-123")
+        .body(Body::empty())
+        .unwrap();
+    assert_eq!(send(&app(), given).await.header("x-request-id"), "abc-123");
+}
