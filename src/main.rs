@@ -1,5 +1,5 @@
-//! The command line: `double-support solve` (and, as they land, `serve`, `sweep`, `phase-plane`,
-//! `openapi`). Each request command reads a request body (API.md) from standard input or
+//! The command line: `double-support solve`, `sweep` and `phase-plane` (and, as they land,
+//! `serve` and `openapi`). Each request command reads a request body (API.md) from standard input or
 //! `--input FILE`, prints the response JSON on standard output, or the problem JSON on standard
 //! error with a non-zero exit.
 
@@ -26,6 +26,10 @@ struct Cli {
 enum Command {
     /// Solve one DSP: reads a /solve request body, prints the /solve response.
     Solve(Io),
+    /// Sweep parameters over a grid: reads a /sweep request body, prints the /sweep response.
+    Sweep(Io),
+    /// Draw a phase portrait: reads a /phase-plane request body, prints its response.
+    PhasePlane(Io),
 }
 
 #[derive(Args)]
@@ -89,5 +93,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Solve(io) => io.run(|body| service::run_solve(&service::prepare_solve(body)?)),
+        Command::Sweep(io) => io.run(|body| service::run_sweep(&service::prepare_sweep(body)?)),
+        Command::PhasePlane(io) => {
+            io.run(|body| service::run_phase_plane(&service::prepare_phase_plane(body)?))
+        }
     }
 }

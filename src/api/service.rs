@@ -9,7 +9,7 @@ use serde::de::DeserializeOwned;
 use sha2::{Digest, Sha256};
 
 use super::error::ApiError;
-use super::types::{DEFAULT_SAMPLES, MetaDto, SolveRequest, SolveResponse};
+use super::types::*;
 use crate::solver::{self, Deadline, FieldError, Numerics, Params, SolveOptions, ValidationErrors};
 
 /// A decoded, validated request, ready to run on a blocking thread. The HTTP layer is generic
@@ -45,6 +45,18 @@ pub mod limits {
     pub const MAX_SAMPLES: usize = 10_001;
     /// Most points of the ε(t_f) curve.
     pub const MAX_EPSILON_CURVE: usize = 1_000;
+    /// Most points in one sweep.
+    pub const MAX_SWEEP_POINTS: usize = 10_000;
+    /// Most trajectory samples in one sweep (points × samples).
+    pub const MAX_SWEEP_SAMPLES_TOTAL: usize = 2_000_000;
+    /// Most values on one phase-plane grid side, and arrows per side of its field.
+    pub const MAX_GRID_STEPS: usize = 64;
+    /// Most trajectories in one portrait.
+    pub const MAX_TRAJECTORIES: usize = 1_024;
+    /// Most points per portrait trajectory.
+    pub const MAX_PORTRAIT_SAMPLES: usize = 2_001;
+    /// Longest portrait horizon, s.
+    pub const MAX_HORIZON: f64 = 30.0;
 }
 
 /// Decodes a JSON body into `T`. Malformed JSON is [`ApiError::Malformed`]; a wrong type or an
@@ -218,5 +230,504 @@ pub fn run_solve(prepared: &PreparedSolve) -> Result<SolveResponse, ApiError> {
                 }),
             ))
         }
+    }
+}
+
+/// Moves `params.` field names under another request key (`base.` for sweeps and portraits).
+fn rebase(errors: ValidationErrors, prefix: &str) -> ValidationErrors {
+    ValidationErrors(
+        errors
+            .0
+            .into_iter()
+            .map(|mut e| {
+                if let Some(rest) = e.field.strip_prefix("params.") {
+                    e.field = format!("{prefix}.{rest}");
+                }
+                e
+            })
+            .collect(),
+    )
+}
+
+/// A validated `/sweep` request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedSweep {
+    /// Every default filled in, axes as value lists.
+    pub canonical: SweepRequest,
+    /// SHA-256 of `canonical`.
+    pub hash: String,
+    /// The base inputs, complete.
+    pub base: solver::ParamsInput,
+    /// The axes.
+    pub axes: Vec<solver::sweep::Axis>,
+    /// Validated settings.
+    pub numerics: Numerics,
+    /// Trajectory samples per point, if trajectories are returned.
+    pub samples: Option<usize>,
+}
+
+/// Decodes and validates a `/sweep` body.
+pub fn prepare_sweep(body: &[u8]) -> Result<PreparedSweep, ApiError> {
+    use solver::params::Parameter;
+    let request: SweepRequest = decode(body)?;
+    let base = request.base.resolve();
+    let mut errors = ValidationErrors::default();
+    let numerics = match Numerics::parse(&request.numerics.resolve()) {
+        Ok(n) => Some(n),
+        Err(e) => {
+            errors.0.extend(e.0);
+            None
+        }
+    };
+    // The base must be valid in itself (a point may still fail, and says why).
+    if let Err(e) = Params::parse(&base) {
+        errors.0.extend(rebase(e, "base").0);
+    }
+    if request.vary.is_empty() || request.vary.len() > 2 {
+        errors.push(
+            "vary",
+            format!("must have one or two axes, got {}", request.vary.len()),
+        );
+    }
+    let mut axes = Vec::new();
+    for (i, axis) in request.vary.iter().enumerate().take(2) {
+        let field = format!("vary[{i}]");
+        let parameter = match Parameter::parse(&axis.parameter) {
+            Ok(p) => p,
+            Err(m) => {
+                errors.push(format!("{field}.parameter"), m);
+                continue;
+            }
+        };
+        let values = match (&axis.values, axis.start, axis.stop, axis.steps) {
+            (Some(values), None, None, None) => {
+                if values.is_empty() {
+                    errors.push(format!("{field}.values"), "must not be empty");
+                }
+                values.clone()
+            }
+            (None, Some(start), Some(stop), Some(steps)) => {
+                if steps == 0 || steps > limits::MAX_SWEEP_POINTS {
+                    errors.push(
+                        format!("{field}.steps"),
+                        format!(
+                            "must be >= 1 and <= {}, got {steps}",
+                            limits::MAX_SWEEP_POINTS
+                        ),
+                    );
+                    continue;
+                }
+                for (name, v) in [("start", start), ("stop", stop)] {
+                    if !parameter.admits(v) {
+                        errors.push(
+                            format!("{field}.{name}"),
+                            format!("{} {}, got {v}", parameter.name(), parameter.range()),
+                        );
+                    }
+                }
+                solver::sweep::linspace(start, stop, steps)
+            }
+            _ => {
+                errors.push(
+                    field,
+                    "give either values, or start, stop and steps".to_string(),
+                );
+                continue;
+            }
+        };
+        for (j, v) in values.iter().enumerate() {
+            if axis.values.is_some() && !parameter.admits(*v) {
+                errors.push(
+                    format!("{field}.values[{j}]"),
+                    format!("{} {}, got {v}", parameter.name(), parameter.range()),
+                );
+            }
+        }
+        axes.push(solver::sweep::Axis { parameter, values });
+    }
+    if let [a, b] = axes.as_slice() {
+        let rate = [Parameter::SpeedStart, Parameter::ThetaDotRearStart];
+        if a.parameter == b.parameter
+            || (rate.contains(&a.parameter) && rate.contains(&b.parameter))
+        {
+            errors.push(
+                "vary[1].parameter",
+                format!(
+                    "must differ from vary[0].parameter ({}): the two would set the same input",
+                    a.parameter.name()
+                ),
+            );
+        }
+    }
+    let points: usize = axes.iter().map(|a| a.values.len()).product();
+    if points > limits::MAX_SWEEP_POINTS {
+        errors.push(
+            "vary",
+            format!(
+                "the grid has {points} points, more than the limit of {}",
+                limits::MAX_SWEEP_POINTS
+            ),
+        );
+    }
+    let include = request.include_trajectories.unwrap_or(false);
+    let samples = request.samples.unwrap_or(DEFAULT_SAMPLES);
+    check_count(&mut errors, "samples", samples, 2, limits::MAX_SAMPLES);
+    if include && points.saturating_mul(samples) > limits::MAX_SWEEP_SAMPLES_TOTAL {
+        errors.push(
+            "samples",
+            format!(
+                "{points} points of {samples} samples is more than the limit of {} trajectory \
+                 samples per sweep",
+                limits::MAX_SWEEP_SAMPLES_TOTAL
+            ),
+        );
+    }
+    let numerics = match numerics {
+        Some(n) if errors.0.is_empty() => n,
+        _ => return Err(errors.into()),
+    };
+    let canonical = SweepRequest {
+        base: request.base.canonical(),
+        numerics: request.numerics.canonical(),
+        vary: axes
+            .iter()
+            .map(|a| AxisDto {
+                parameter: a.parameter.name().to_string(),
+                values: Some(a.values.clone()),
+                start: None,
+                stop: None,
+                steps: None,
+            })
+            .collect(),
+        include_trajectories: Some(include),
+        samples: Some(samples),
+    };
+    let hash = hash_of(&canonical);
+    Ok(PreparedSweep {
+        canonical,
+        hash,
+        base,
+        axes,
+        numerics,
+        samples: include.then_some(samples),
+    })
+}
+
+/// Runs a prepared `/sweep`.
+pub fn run_sweep(prepared: &PreparedSweep) -> Result<SweepResponse, ApiError> {
+    let options = SolveOptions {
+        samples: prepared.samples.unwrap_or(2),
+        epsilon_curve: 0,
+    };
+    let points = solver::sweep::sweep(&prepared.base, &prepared.axes, &prepared.numerics, options)?;
+    let points = points
+        .into_iter()
+        .map(|p| {
+            let values = p
+                .values
+                .iter()
+                .map(|(k, v)| (k.name().to_string(), *v))
+                .collect();
+            match p.result {
+                Ok(s) => SweepPointDto {
+                    values,
+                    status: PointStatus::Ok,
+                    duration: Some(s.duration),
+                    summary: Some((&s.summary).into()),
+                    constraints: Some((&s.constraints).into()),
+                    periodicity: Some(PeriodicityDto {
+                        speed_mismatch: s.speed_mismatch,
+                    }),
+                    trajectory: prepared.samples.map(|_| s.trajectory.as_slice().into()),
+                    error: None,
+                },
+                Err(reason) => SweepPointDto {
+                    values,
+                    status: PointStatus::NoSolution,
+                    duration: None,
+                    summary: None,
+                    constraints: None,
+                    periodicity: None,
+                    trajectory: None,
+                    error: Some(reason),
+                },
+            }
+        })
+        .collect();
+    Ok(SweepResponse {
+        axes: prepared
+            .axes
+            .iter()
+            .map(|a| SweptAxisDto {
+                parameter: a.parameter.name().to_string(),
+                values: a.values.clone(),
+            })
+            .collect(),
+        shape: prepared.axes.iter().map(|a| a.values.len()).collect(),
+        points,
+        meta: meta(prepared.hash.clone()),
+    })
+}
+
+impl Prepared for PreparedSweep {
+    type Response = SweepResponse;
+    fn hash(&self) -> &str {
+        &self.hash
+    }
+    fn set_deadline(&mut self, deadline: Deadline) {
+        self.numerics.deadline = deadline;
+    }
+    fn run(&self) -> Result<SweepResponse, ApiError> {
+        run_sweep(self)
+    }
+}
+
+/// A validated `/phase-plane` request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreparedPhasePlane {
+    /// Every default filled in.
+    pub canonical: PhasePlaneRequest,
+    /// SHA-256 of `canonical`.
+    pub hash: String,
+    /// Validated inputs.
+    pub params: Params,
+    /// Validated settings.
+    pub numerics: Numerics,
+    /// The portrait, with the ramp's duration still to solve for (`forcing` ramp).
+    pub spec: solver::phase_plane::PortraitSpec,
+    /// Whether the field time was given.
+    pub field_time_given: bool,
+}
+
+/// Decodes and validates a `/phase-plane` body.
+pub fn prepare_phase_plane(body: &[u8]) -> Result<PreparedPhasePlane, ApiError> {
+    use solver::phase_plane::{Forcing, Grid, PortraitSpec};
+    let request: PhasePlaneRequest = decode(body)?;
+    let mut errors = ValidationErrors::default();
+    let params = match Params::parse(&request.base.resolve()) {
+        Ok(p) => Some(p),
+        Err(e) => {
+            errors.0.extend(rebase(e, "base").0);
+            None
+        }
+    };
+    let numerics = match Numerics::parse(&request.numerics.resolve()) {
+        Ok(n) => Some(n),
+        Err(e) => {
+            errors.0.extend(e.0);
+            None
+        }
+    };
+    let fall_angle = request.fall_angle.unwrap_or(1.4);
+    if !(fall_angle.is_finite() && fall_angle > 0.0 && fall_angle < std::f64::consts::FRAC_PI_2) {
+        errors.push(
+            "fall_angle",
+            format!("must be > 0 rad and < 1.5707963267948966 (pi/2) rad, got {fall_angle}"),
+        );
+    }
+    let theta = request.theta.unwrap_or(GridDto {
+        min: -0.6,
+        max: 0.3,
+        steps: 10,
+    });
+    let theta_dot = request.theta_dot.unwrap_or(GridDto {
+        min: -3.0,
+        max: 0.5,
+        steps: 8,
+    });
+    for (name, grid, bound, unit) in [
+        ("theta", theta, fall_angle, "rad (inside the fall angle)"),
+        ("theta_dot", theta_dot, 50.0, "rad/s"),
+    ] {
+        for (end, v) in [("min", grid.min), ("max", grid.max)] {
+            if !(v.is_finite() && v.abs() < bound) {
+                errors.push(
+                    format!("{name}.{end}"),
+                    format!("must be > -{bound} and < {bound} {unit}, got {v}"),
+                );
+            }
+        }
+        check_count(
+            &mut errors,
+            &format!("{name}.steps"),
+            grid.steps,
+            1,
+            limits::MAX_GRID_STEPS,
+        );
+    }
+    let trajectories = theta.steps.saturating_mul(theta_dot.steps);
+    if trajectories > limits::MAX_TRAJECTORIES {
+        errors.push(
+            "theta_dot.steps",
+            format!(
+                "{} x {} = {trajectories} trajectories is more than the limit of {}",
+                theta.steps,
+                theta_dot.steps,
+                limits::MAX_TRAJECTORIES
+            ),
+        );
+    }
+    let horizon = request.horizon.unwrap_or(1.0);
+    if !(horizon.is_finite() && horizon > 0.0 && horizon <= limits::MAX_HORIZON) {
+        errors.push(
+            "horizon",
+            format!(
+                "must be > 0 s and <= {} s, got {horizon}",
+                limits::MAX_HORIZON
+            ),
+        );
+    }
+    let samples = request.samples.unwrap_or(101);
+    check_count(
+        &mut errors,
+        "samples",
+        samples,
+        2,
+        limits::MAX_PORTRAIT_SAMPLES,
+    );
+    let field_steps = request.field_steps.unwrap_or(15);
+    check_count(
+        &mut errors,
+        "field_steps",
+        field_steps,
+        1,
+        limits::MAX_GRID_STEPS,
+    );
+    if let Some(t) = request.field_time
+        && !(t.is_finite() && t >= 0.0 && t <= horizon)
+    {
+        errors.push(
+            "field_time",
+            format!("must be >= 0 s and <= horizon ({horizon} s), got {t}"),
+        );
+    }
+    let forcing = request.forcing.unwrap_or(ForcingDto::Ramp);
+    let (params, numerics) = match (params, numerics) {
+        (Some(p), Some(n)) if errors.0.is_empty() => (p, n),
+        _ => return Err(errors.into()),
+    };
+    let canonical = PhasePlaneRequest {
+        base: request.base.canonical(),
+        numerics: request.numerics.canonical(),
+        theta: Some(theta),
+        theta_dot: Some(theta_dot),
+        horizon: Some(horizon),
+        forcing: Some(forcing),
+        fall_angle: Some(fall_angle),
+        samples: Some(samples),
+        field_steps: Some(field_steps),
+        field_time: request.field_time,
+    };
+    let hash = hash_of(&canonical);
+    let grid = |g: GridDto| Grid {
+        min: g.min,
+        max: g.max,
+        steps: g.steps,
+    };
+    Ok(PreparedPhasePlane {
+        canonical,
+        hash,
+        params,
+        numerics,
+        spec: PortraitSpec {
+            theta: grid(theta),
+            theta_dot: grid(theta_dot),
+            horizon,
+            forcing: match forcing {
+                ForcingDto::Ramp => Forcing::Ramp { duration: f64::NAN },
+                ForcingDto::None => Forcing::None,
+            },
+            fall_angle,
+            samples,
+            field_steps,
+            field_time: request.field_time.unwrap_or(0.0),
+        },
+        field_time_given: request.field_time.is_some(),
+    })
+}
+
+/// Runs a prepared `/phase-plane`: solves the base case first for a ramp.
+pub fn run_phase_plane(prepared: &PreparedPhasePlane) -> Result<PhasePlaneResponse, ApiError> {
+    use solver::phase_plane::{EquilibriumKind, Forcing, Outcome, portrait};
+    let model = solver::Model::new(prepared.params);
+    let mut spec = prepared.spec;
+    if let Forcing::Ramp { .. } = spec.forcing {
+        let shooting =
+            solver::shooting::shoot(&model, &prepared.numerics).map_err(|e| match e {
+                solver::SolveError::NoDsp(reason) => ApiError::NoDsp(format!(
+                    "forcing \"ramp\" needs the DSP duration of base, and there is none: {reason}"
+                )),
+                other => other.into(),
+            })?;
+        let duration = shooting.solution.duration;
+        spec.forcing = Forcing::Ramp { duration };
+        if !prepared.field_time_given {
+            spec.field_time = (duration / 2.0).min(spec.horizon);
+        }
+    }
+    let p = portrait(&model, &spec, &prepared.numerics)?;
+    Ok(PhasePlaneResponse {
+        theta_target: p.theta_target,
+        ramp_duration: p.ramp_duration,
+        trajectories: p
+            .trajectories
+            .into_iter()
+            .map(|t| PortraitTrajectoryDto {
+                theta_start: t.theta_start,
+                theta_dot_start: t.theta_dot_start,
+                outcome: match t.outcome {
+                    Outcome::ReachesTarget => OutcomeDto::ReachesTarget,
+                    Outcome::TurnsBack => OutcomeDto::TurnsBack,
+                    Outcome::Falls => OutcomeDto::Falls,
+                    Outcome::Horizon => OutcomeDto::Horizon,
+                },
+                end_time: t.end_time,
+                acceleration_sign_changes: t.acceleration_sign_changes,
+                t: t.t,
+                theta: t.theta,
+                theta_dot: t.theta_dot,
+            })
+            .collect(),
+        vector_field: VectorFieldDto {
+            time: p.field_time,
+            theta: p.vector_field.iter().map(|a| a.theta).collect(),
+            theta_dot: p.vector_field.iter().map(|a| a.theta_dot).collect(),
+            theta_ddot: p.vector_field.iter().map(|a| a.theta_ddot).collect(),
+        },
+        nullclines: p
+            .nullclines
+            .into_iter()
+            .map(|line| NullclineDto {
+                theta: line.iter().map(|(t, _)| *t).collect(),
+                theta_dot: line.iter().map(|(_, w)| *w).collect(),
+            })
+            .collect(),
+        equilibria: p
+            .equilibria
+            .into_iter()
+            .map(|e| EquilibriumDto {
+                theta: e.theta,
+                theta_dot: e.theta_dot,
+                kind: match e.kind {
+                    EquilibriumKind::Saddle => EquilibriumKindDto::Saddle,
+                    EquilibriumKind::Center => EquilibriumKindDto::Center,
+                    EquilibriumKind::FlatLimit => EquilibriumKindDto::FlatLimit,
+                },
+            })
+            .collect(),
+        meta: meta(prepared.hash.clone()),
+    })
+}
+
+impl Prepared for PreparedPhasePlane {
+    type Response = PhasePlaneResponse;
+    fn hash(&self) -> &str {
+        &self.hash
+    }
+    fn set_deadline(&mut self, deadline: Deadline) {
+        self.numerics.deadline = deadline;
+    }
+    fn run(&self) -> Result<PhasePlaneResponse, ApiError> {
+        run_phase_plane(self)
     }
 }

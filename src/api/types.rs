@@ -762,3 +762,253 @@ impl SolveResponse {
         }
     }
 }
+
+/// One sweep axis: a numeric field of `params` and its values, given as a list or as
+/// `start`/`stop`/`steps` (evenly spaced, both ends included).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct AxisDto {
+    /// A numeric field of `params`, e.g. `foot_separation`.
+    #[schema(example = "foot_separation")]
+    pub parameter: String,
+    /// The values, in the parameter's unit.
+    pub values: Option<Vec<f64>>,
+    /// First value (with `stop` and `steps`).
+    #[schema(example = 0.7)]
+    pub start: Option<f64>,
+    /// Last value.
+    #[schema(example = 1.4)]
+    pub stop: Option<f64>,
+    /// Number of values (>= 1).
+    #[schema(example = 15)]
+    pub steps: Option<usize>,
+}
+
+/// `POST /sweep`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SweepRequest {
+    /// The inputs held fixed (the paper's where left out).
+    #[serde(default)]
+    pub base: ParamsDto,
+    /// Numerical settings.
+    #[serde(default)]
+    pub numerics: NumericsDto,
+    /// One or two axes; two make a grid, first axis outermost.
+    #[serde(default)]
+    pub vary: Vec<AxisDto>,
+    /// Return each point's trajectory too. Default false.
+    pub include_trajectories: Option<bool>,
+    /// Points per trajectory, when included (2 to 10001). Default 201.
+    pub samples: Option<usize>,
+}
+
+/// A sweep axis as solved.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct SweptAxisDto {
+    /// The parameter.
+    pub parameter: String,
+    /// Its values.
+    pub values: Vec<f64>,
+}
+
+/// A point's status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum PointStatus {
+    /// Solved.
+    Ok,
+    /// No DSP at this point; `error` says why.
+    NoSolution,
+}
+
+/// One point of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct SweepPointDto {
+    /// The axis values here, by parameter name.
+    pub values: std::collections::BTreeMap<String, f64>,
+    /// Whether it solved.
+    pub status: PointStatus,
+    /// `t_f`, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// Summary figures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub summary: Option<SummaryDto>,
+    /// Constraint checks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub constraints: Option<ConstraintsDto>,
+    /// Periodicity residual.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub periodicity: Option<PeriodicityDto>,
+    /// The time series, when asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trajectory: Option<TrajectoryDto>,
+    /// Why there is no DSP here.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// `POST /sweep`'s answer.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct SweepResponse {
+    /// The axes as solved.
+    pub axes: Vec<SweptAxisDto>,
+    /// Points per axis.
+    pub shape: Vec<usize>,
+    /// One per grid point, first axis outermost.
+    pub points: Vec<SweepPointDto>,
+    /// Provenance.
+    pub meta: MetaDto,
+}
+
+/// A grid of start values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GridDto {
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values (1 to 64).
+    pub steps: usize,
+}
+
+/// The front force of a portrait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ForcingDto {
+    /// The DSP force law, `F_F = min(t / t_f, 1) F_iSSP`, with `t_f` from solving `base`.
+    Ramp,
+    /// No front force (constant-height single support).
+    None,
+}
+
+/// `POST /phase-plane`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PhasePlaneRequest {
+    /// The inputs (the paper's where left out).
+    #[serde(default)]
+    pub base: ParamsDto,
+    /// Numerical settings.
+    #[serde(default)]
+    pub numerics: NumericsDto,
+    /// Start angles `θ_R(0)`, rad (|θ| < fall_angle). Default -0.6 to 0.3 in 10 steps.
+    pub theta: Option<GridDto>,
+    /// Start rates `θ̇_R(0)`, rad/s (|θ̇| <= 50). Default -3 to 0.5 in 8 steps.
+    pub theta_dot: Option<GridDto>,
+    /// Integration time per trajectory, s (> 0, <= 30). Default 1.
+    pub horizon: Option<f64>,
+    /// `ramp` (default) or `none`.
+    pub forcing: Option<ForcingDto>,
+    /// `|θ_R|` at which a trajectory falls, rad (> 0, < π/2). Default 1.4.
+    pub fall_angle: Option<f64>,
+    /// Points per trajectory (2 to 2001). Default 101.
+    pub samples: Option<usize>,
+    /// Arrows of the vector field per side (1 to 64). Default 15.
+    pub field_steps: Option<usize>,
+    /// Time at which the field and nullclines are drawn, s (>= 0, <= horizon). Default 0 for
+    /// `none`, `t_f / 2` for `ramp`.
+    pub field_time: Option<f64>,
+}
+
+/// How a portrait trajectory ended: the first event decides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum OutcomeDto {
+    /// `θ_R` crossed `θ_Rf` moving forward.
+    ReachesTarget,
+    /// `θ̇_R` changed sign.
+    TurnsBack,
+    /// `|θ_R|` reached `fall_angle`.
+    Falls,
+    /// None of these within the horizon.
+    Horizon,
+}
+
+/// One portrait trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct PortraitTrajectoryDto {
+    /// Start angle, rad.
+    pub theta_start: f64,
+    /// Start rate, rad/s.
+    pub theta_dot_start: f64,
+    /// The first event.
+    pub outcome: OutcomeDto,
+    /// When it happened (the horizon for `horizon`), s.
+    pub end_time: f64,
+    /// Sign changes of `θ̈_R` up to `end_time`.
+    pub acceleration_sign_changes: usize,
+    /// Times, s.
+    pub t: Vec<f64>,
+    /// `θ_R`, rad.
+    pub theta: Vec<f64>,
+    /// `θ̇_R`, rad/s.
+    pub theta_dot: Vec<f64>,
+}
+
+/// The vector field, columnar: arrows `(θ̇, θ̈)` at points `(θ, θ̇)`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, ToSchema)]
+pub struct VectorFieldDto {
+    /// The time of the field, s.
+    pub time: f64,
+    /// rad.
+    pub theta: Vec<f64>,
+    /// rad/s (also the arrow's θ component).
+    pub theta_dot: Vec<f64>,
+    /// `θ̈_R`, rad/s² (the arrow's θ̇ component).
+    pub theta_ddot: Vec<f64>,
+}
+
+/// A polyline in `(θ, θ̇)` on which `θ̈_R = 0`.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct NullclineDto {
+    /// rad.
+    pub theta: Vec<f64>,
+    /// rad/s.
+    pub theta_dot: Vec<f64>,
+}
+
+/// An equilibrium's kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum EquilibriumKindDto {
+    /// Real eigenvalues of opposite sign.
+    Saddle,
+    /// Imaginary eigenvalues.
+    Center,
+    /// `θ̈ → 0` as the leg lies flat: the paper's "stable equilibria", a limit of the model.
+    FlatLimit,
+}
+
+/// A state with `θ̇ = 0`, `θ̈ = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, ToSchema)]
+pub struct EquilibriumDto {
+    /// rad.
+    pub theta: f64,
+    /// rad/s.
+    pub theta_dot: f64,
+    /// Its kind.
+    pub kind: EquilibriumKindDto,
+}
+
+/// `POST /phase-plane`'s answer.
+#[derive(Debug, Clone, PartialEq, Serialize, ToSchema)]
+pub struct PhasePlaneResponse {
+    /// `θ_Rf`, rad.
+    pub theta_target: f64,
+    /// The ramp's duration `t_f` of `base`, for `ramp`, s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ramp_duration: Option<f64>,
+    /// One per start state, `theta` outermost.
+    pub trajectories: Vec<PortraitTrajectoryDto>,
+    /// The vector field.
+    pub vector_field: VectorFieldDto,
+    /// The curves `θ̈_R = 0`.
+    pub nullclines: Vec<NullclineDto>,
+    /// The equilibria.
+    pub equilibria: Vec<EquilibriumDto>,
+    /// Provenance.
+    pub meta: MetaDto,
+}

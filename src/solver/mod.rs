@@ -9,9 +9,11 @@ pub mod integrator;
 pub mod model;
 pub mod params;
 pub mod periodic;
+pub mod phase_plane;
 pub mod roots;
 pub mod shooting;
 pub mod solution;
+pub mod sweep;
 
 pub use model::{Instant, Model};
 pub use params::Deadline;
