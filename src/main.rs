@@ -1,5 +1,5 @@
-//! The command line: `double-support serve` (the default), `solve`, `openapi`, `healthcheck`
-//! (and, as they land, `sweep`, `phase-plane`). Each request command reads a request body (API.md) from standard input or
+//! The command line: `double-support serve` (the default), `solve`, `sweep`, `phase-plane`,
+//! `openapi` and `healthcheck`. Each request command reads a request body (API.md) from standard input or
 //! `--input FILE`, prints the response JSON on standard output, or the problem JSON on standard
 //! error with a non-zero exit.
 
@@ -31,6 +31,10 @@ struct Cli {
 enum Command {
     /// Solve one DSP: reads a /solve request body, prints the /solve response.
     Solve(Io),
+    /// Sweep parameters over a grid: reads a /sweep request body, prints the /sweep response.
+    Sweep(Io),
+    /// Draw a phase portrait: reads a /phase-plane request body, prints its response.
+    PhasePlane(Io),
     /// Serve the HTTP API (the default when no subcommand is given).
     Serve(ServeArgs),
     /// Print the OpenAPI document (the checked-in openapi/openapi.json).
@@ -104,6 +108,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command.unwrap_or(Command::Serve(cli.serve)) {
         Command::Solve(io) => io.run(|body| service::run_solve(&service::prepare_solve(body)?)),
+        Command::Sweep(io) => io.run(|body| service::run_sweep(&service::prepare_sweep(body)?)),
+        Command::PhasePlane(io) => {
+            io.run(|body| service::run_phase_plane(&service::prepare_phase_plane(body)?))
+        }
         Command::Serve(args) => server::serve(args),
         Command::Openapi => {
             print!("{}", openapi::spec_json());
