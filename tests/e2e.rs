@@ -101,6 +101,23 @@ fn the_binary_serves_the_papers_case_over_a_socket_and_exits_cleanly_on_sigterm(
     assert_eq!(status, 422);
     assert!(problem.contains("foot_separation"), "{problem}");
 
+    let (status, _, sweep) = server.request(
+        "POST",
+        "/sweep",
+        &json,
+        r#"{"vary": [{"parameter": "mass", "values": [60, 70]}]}"#,
+    );
+    assert_eq!(status, 200, "{sweep}");
+    assert!(sweep.contains("\"status\":\"ok\""));
+    let (status, _, portrait) = server.request(
+        "POST",
+        "/phase-plane",
+        &json,
+        r#"{"theta": {"min": -0.3, "max": -0.3, "steps": 1}, "theta_dot": {"min": -1, "max": -1, "steps": 1}}"#,
+    );
+    assert_eq!(status, 200, "{portrait}");
+    assert!(portrait.contains("\"outcome\""));
+
     let (status, _, health) = server.request("GET", "/healthz", &[], "");
     assert_eq!((status, health.as_str()), (200, r#"{"status":"ok"}"#));
     let (status, _, metrics) = server.request("GET", "/metrics", &[], "");

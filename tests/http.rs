@@ -201,6 +201,106 @@ async fn concurrent_identical_requests_are_computed_once() {
     );
 }
 
+const SWEEP: &str = r#"{"vary": [{"parameter": "foot_separation", "values": [0.6, 0.8]}]}"#;
+
+#[tokio::test]
+async fn a_sweep_answers_every_point_and_a_point_without_a_dsp_says_why() {
+    let app = app();
+    let answer = send(&app, post_json("/sweep", SWEEP)).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(answer.header("x-cache"), "miss");
+    let body = answer.json();
+    let points = body["points"].as_array().unwrap();
+    assert_eq!(points.len(), 2);
+    assert_eq!(points[0]["values"]["foot_separation"], 0.6);
+    assert_eq!(points[0]["status"], "no_solution");
+    assert!(
+        points[0]["error"]
+            .as_str()
+            .unwrap()
+            .contains("foot_separation")
+    );
+    assert_eq!(points[1]["status"], "ok");
+    assert!((points[1]["duration"].as_f64().unwrap() - 0.11816).abs() < 1e-4);
+    let again = send(&app, post_json("/sweep", SWEEP)).await;
+    assert_eq!(again.header("x-cache"), "hit");
+    assert_eq!(again.body, answer.body);
+}
+
+#[tokio::test]
+async fn a_sweep_with_no_axis_is_a_422_naming_vary() {
+    let answer = send(&app(), post_json("/sweep", "{}")).await;
+    let problem = assert_problem(&answer, 422, "invalid-input");
+    assert_eq!(problem["errors"][0]["field"], "vary");
+}
+
+#[tokio::test]
+async fn accept_text_csv_gives_the_sweep_points_with_units_and_quoted_reasons() {
+    let request = Request::post("/sweep")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::ACCEPT, "text/csv")
+        .body(Body::from(SWEEP))
+        .unwrap();
+    let answer = send(&app(), request).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(answer.header("content-type"), "text/csv; charset=utf-8");
+    let text = String::from_utf8(answer.body.to_vec()).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 3);
+    assert!(
+        lines[0].starts_with("foot_separation [m],status,duration [s],"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[0].ends_with(",feasible,error"));
+    assert!(lines[1].starts_with("0.6,no_solution,,"));
+    assert!(
+        lines[1].ends_with('"'),
+        "the reason holds commas: {}",
+        lines[1]
+    );
+    assert!(lines[2].starts_with("0.8,ok,0.1181"));
+    assert!(lines[2].ends_with(",true,"));
+}
+
+#[tokio::test]
+async fn the_phase_plane_classifies_each_start_state() {
+    let body = r#"{"theta": {"min": -0.4, "max": -0.2, "steps": 2},
+                   "theta_dot": {"min": -1.5, "max": -0.5, "steps": 2},
+                   "horizon": 1.0, "forcing": "ramp", "samples": 3, "field_steps": 2}"#;
+    let answer = send(&app(), post_json("/phase-plane", body)).await;
+    assert_eq!(answer.status, StatusCode::OK, "{:?}", answer.body);
+    let portrait = answer.json();
+    let trajectories = portrait["trajectories"].as_array().unwrap();
+    assert_eq!(trajectories.len(), 4);
+    let outcomes: Vec<&str> = trajectories
+        .iter()
+        .map(|t| t["outcome"].as_str().unwrap())
+        .collect();
+    assert!(outcomes.contains(&"reaches_target"), "{outcomes:?}");
+    assert!(outcomes.contains(&"turns_back"), "{outcomes:?}");
+    for key in ["vector_field", "nullclines", "equilibria"] {
+        assert!(portrait.get(key).is_some(), "no {key}");
+    }
+}
+
+#[tokio::test]
+async fn the_phase_plane_has_no_csv_form_and_answers_406_for_it() {
+    let request = Request::post("/phase-plane")
+        .header(header::CONTENT_TYPE, "application/json")
+        .header(header::ACCEPT, "text/csv")
+        .body(Body::from("{}"))
+        .unwrap();
+    assert_problem(&send(&app(), request).await, 406, "not-acceptable");
+}
+
+#[tokio::test]
+async fn a_phase_plane_with_a_bad_horizon_is_a_422_naming_it() {
+    let answer = send(&app(), post_json("/phase-plane", r#"{"horizon": -1}"#)).await;
+    let problem = assert_problem(&answer, 422, "invalid-input");
+    assert_eq!(problem["errors"][0]["field"], "horizon");
+}
+
 #[tokio::test]
 async fn malformed_json_is_a_400_problem() {
     let answer = send(&app(), post_json("/solve", r#"{"params": "#)).await;
@@ -466,7 +566,7 @@ async fn the_spec_and_the_swagger_ui_are_served() {
 }
 
 #[tokio::test]
-async fn the_spec_documents_every_status_of_solve_with_problem_schemas() {
+async fn the_spec_documents_every_status_of_each_computing_endpoint_with_problem_schemas() {
     let spec: Value = serde_json::from_str(spec_json()).unwrap();
     let responses = &spec["paths"]["/solve"]["post"]["responses"];
     for status in [

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::types::{TRAJECTORY_COLUMNS, TrajectoryDto};
+use super::types::{PointStatus, SweepPointDto, SweepResponse, TRAJECTORY_COLUMNS, TrajectoryDto};
 
 /// The header cell of a column: `name [unit]`.
 fn header(name: &str, unit: &str) -> String {
@@ -28,6 +28,126 @@ pub fn trajectory(trajectory: &TrajectoryDto) -> String {
             }
             let _ = write!(out, "{:?}", column[row]);
         }
+        out.push('\n');
+    }
+    out
+}
+
+/// The unit of a numeric field of `params` (API.md), for sweep axis headers.
+pub fn parameter_unit(name: &str) -> &'static str {
+    match name {
+        "gravity" => "m/s^2",
+        "hip_height" | "foot_separation" => "m",
+        "mass" => "kg",
+        "theta_rear_start" | "theta_front_end" => "rad",
+        "theta_dot_rear_start" => "rad/s",
+        "speed_start" => "m/s",
+        "front_force_end" | "min_normal_force" => "N",
+        _ => "1",
+    }
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break (RFC 4180).
+fn text_field(text: &str) -> String {
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
+    }
+}
+
+/// The summary columns of a sweep point after its axis values: name, unit, value.
+type PointColumn = (
+    &'static str,
+    &'static str,
+    fn(&SweepPointDto) -> Option<f64>,
+);
+
+const POINT_COLUMNS: [PointColumn; 13] = [
+    ("duration", "s", |p| p.duration),
+    ("force_rear_start", "N", |p| {
+        p.summary.map(|s| s.force_rear_start)
+    }),
+    ("force_rear_end", "N", |p| {
+        p.summary.map(|s| s.force_rear_end)
+    }),
+    ("force_rear_min", "N", |p| {
+        p.summary.map(|s| s.force_rear_min)
+    }),
+    ("force_rear_max", "N", |p| {
+        p.summary.map(|s| s.force_rear_max)
+    }),
+    ("displacement", "m", |p| p.summary.map(|s| s.displacement)),
+    ("speed_end", "m/s", |p| p.summary.map(|s| s.speed_end)),
+    ("speed_mean", "m/s", |p| p.summary.map(|s| s.speed_mean)),
+    ("work_total_positive", "J", |p| {
+        p.summary.map(|s| s.work.total.positive)
+    }),
+    ("work_total_negative", "J", |p| {
+        p.summary.map(|s| s.work.total.negative)
+    }),
+    ("work_total_net", "J", |p| {
+        p.summary.map(|s| s.work.total.net)
+    }),
+    ("kinetic_energy_change", "J", |p| {
+        p.summary.map(|s| s.kinetic_energy_change)
+    }),
+    ("speed_mismatch", "m/s", |p| {
+        p.periodicity.map(|s| s.speed_mismatch)
+    }),
+];
+
+/// A sweep's points as CSV, one row per grid point in order: the axis values, `status`, the
+/// summary figures (empty where the point has no DSP), `feasible` and `error`.
+pub fn sweep_points(sweep: &SweepResponse) -> String {
+    let mut headers: Vec<String> = sweep
+        .axes
+        .iter()
+        .map(|a| header(&a.parameter, parameter_unit(&a.parameter)))
+        .collect();
+    headers.push("status".into());
+    headers.extend(
+        POINT_COLUMNS
+            .iter()
+            .map(|(name, unit, _)| header(name, unit)),
+    );
+    headers.push("feasible".into());
+    headers.push("error".into());
+    let mut out = headers.join(",");
+    out.push('\n');
+    for point in &sweep.points {
+        let mut cells: Vec<String> = sweep
+            .axes
+            .iter()
+            .map(|a| {
+                point
+                    .values
+                    .get(&a.parameter)
+                    .map(|v| format!("{v:?}"))
+                    .unwrap_or_default()
+            })
+            .collect();
+        cells.push(
+            match point.status {
+                PointStatus::Ok => "ok",
+                PointStatus::NoSolution => "no_solution",
+            }
+            .into(),
+        );
+        cells.extend(
+            POINT_COLUMNS
+                .iter()
+                .map(|(_, _, get)| get(point).map(|v| format!("{v:?}")).unwrap_or_default()),
+        );
+        cells.push(
+            point
+                .constraints
+                .as_ref()
+                .map(|c| c.feasible.to_string())
+                .unwrap_or_default(),
+        );
+        cells.push(point.error.as_deref().map(text_field).unwrap_or_default());
+        out.push_str(&cells.join(","));
         out.push('\n');
     }
     out
@@ -76,5 +196,12 @@ mod tests {
         assert!(lines[1].starts_with("0.0,1e-15,1e-15,"));
         assert_eq!(lines[2].split(',').count(), TRAJECTORY_COLUMNS.len());
         assert!(lines[2].starts_with("0.5,2.0,"));
+    }
+
+    #[test]
+    fn text_fields_with_commas_or_quotes_are_quoted() {
+        assert_eq!(text_field("plain"), "plain");
+        assert_eq!(text_field("a, b"), "\"a, b\"");
+        assert_eq!(text_field("say \"x\""), "\"say \"\"x\"\"\"");
     }
 }

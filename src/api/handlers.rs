@@ -16,8 +16,10 @@ use utoipa::ToSchema;
 use super::cache::{CacheKey, Cached, Format};
 use super::error::{ApiError, Problem};
 use super::router::AppState;
-use super::service::{self, Prepared, PreparedSolve};
-use super::types::{SolveRequest, SolveResponse};
+use super::service::{self, Prepared, PreparedPhasePlane, PreparedSolve, PreparedSweep};
+use super::types::{
+    PhasePlaneRequest, PhasePlaneResponse, SolveRequest, SolveResponse, SweepRequest, SweepResponse,
+};
 use crate::solver::Deadline;
 
 /// The media type of every error body.
@@ -52,6 +54,24 @@ impl Endpoint for PreparedSolve {
     }
     fn csv(response: &SolveResponse) -> String {
         super::csv::trajectory(&response.trajectory)
+    }
+}
+
+impl Endpoint for PreparedSweep {
+    const ROUTE: &'static str = "/sweep";
+    const CSV: bool = true;
+    fn prepare(body: &[u8]) -> Result<Self, ApiError> {
+        service::prepare_sweep(body)
+    }
+    fn csv(response: &SweepResponse) -> String {
+        super::csv::sweep_points(response)
+    }
+}
+
+impl Endpoint for PreparedPhasePlane {
+    const ROUTE: &'static str = "/phase-plane";
+    fn prepare(body: &[u8]) -> Result<Self, ApiError> {
+        service::prepare_phase_plane(body)
     }
 }
 
@@ -347,6 +367,121 @@ pub async fn solve(
     body: Result<Bytes, BytesRejection>,
 ) -> Response {
     answer::<PreparedSolve>(state, headers, body).await
+}
+
+/// Sweeps one or two parameters over a grid (API.md `POST /sweep`); a point without a DSP
+/// says why and never fails the sweep.
+#[utoipa::path(
+    post,
+    path = "/sweep",
+    tag = "solver",
+    request_body(
+        content = SweepRequest,
+        content_type = "application/json",
+        description = "`base` (the parameters, SI units) and one or two `vary` axes, each a value list or `start`/`stop`/`steps`; two axes make a grid, the first outermost.",
+        example = json!({"base": {}, "vary": [{"parameter": "foot_separation", "start": 0.7, "stop": 1.4, "steps": 15}]})
+    ),
+    params(
+        ("accept" = Option<String>, Header, description = "`application/json` (default) or `text/csv` for the points as CSV"),
+        ("if-none-match" = Option<String>, Header, description = "An ETag from an earlier answer: 304 if it is this request's")
+    ),
+    responses(
+        (status = 200, description = "One point per grid point, in order: its values, `status` (`ok` or `no_solution`), duration (s), summary and constraints, or `error`",
+            headers(
+                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request (`-csv` suffixed for CSV)"),
+                ("x-cache" = String, description = "`hit` or `miss`"),
+                ("cache-control" = String, description = "`public, max-age=31536000, immutable`")
+            ),
+            content(
+                (SweepResponse = "application/json", example = json!({
+                    "axes": [{"parameter": "foot_separation", "values": [0.6, 0.8]}],
+                    "shape": [2],
+                    "points": [
+                        {"values": {"foot_separation": 0.6}, "status": "no_solution", "error": "no DSP: foot_separation 0.6 m is below the 0.6498 m that these leg angles need …"},
+                        {"values": {"foot_separation": 0.8}, "status": "ok", "duration": 0.1181637517, "summary": {}, "constraints": {}}
+                    ],
+                    "meta": {"version": "0.1.0", "request_hash": "…"}
+                })),
+                (String = "text/csv", example = json!("foot_separation [m],status,duration [s],…\n0.8,ok,0.11816375169780638,…\n"))
+            )
+        ),
+        (status = 304, description = "Not modified: `If-None-Match` named this request's ETag"),
+        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 406, description = "`Accept` names neither JSON nor CSV", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body larger than the limit (1 MiB by default)", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "`Content-Type` is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Invalid input: `errors` names each field (e.g. `vary[0].parameter`)",
+            body = Problem, content_type = "application/problem+json",
+            example = json!({"type": "urn:double-support:problem:invalid-input", "title": "invalid input", "status": 422,
+                "detail": "vary: must have one or two axes, got 0",
+                "errors": [{"field": "vary", "message": "must have one or two axes, got 0"}]})),
+        (status = 500, description = "Internal error; nothing internal is sent", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "Busy (retry after `Retry-After` seconds) or past the deadline", body = Problem, content_type = "application/problem+json",
+            headers(("retry-after" = u64, description = "Seconds to wait, when busy")))
+    )
+)]
+pub async fn sweep(
+    state: State<AppState>,
+    headers: HeaderMap,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
+    answer::<PreparedSweep>(state, headers, body).await
+}
+
+/// The phase portrait of the rear leg (API.md `POST /phase-plane`): trajectories from a grid of
+/// start states with their outcomes, the vector field, nullclines and equilibria.
+#[utoipa::path(
+    post,
+    path = "/phase-plane",
+    tag = "solver",
+    request_body(
+        content = PhasePlaneRequest,
+        content_type = "application/json",
+        description = "`base` (the parameters, SI units), `theta` (rad) and `theta_dot` (rad/s) grids of start states, `horizon` (s), `forcing` (`ramp` or `none`), `fall_angle` (rad).",
+        example = json!({"base": {}, "theta": {"min": -0.4, "max": -0.2, "steps": 3}, "theta_dot": {"min": -1.5, "max": -0.5, "steps": 3}, "horizon": 1.0, "forcing": "ramp"})
+    ),
+    params(
+        ("if-none-match" = Option<String>, Header, description = "An ETag from an earlier answer: 304 if it is this request's")
+    ),
+    responses(
+        (status = 200, description = "Trajectories (t in s, theta in rad, theta_dot in rad/s) with outcomes `reaches_target`, `turns_back`, `falls` or `horizon`; the vector field, nullclines and equilibria",
+            body = PhasePlaneResponse, content_type = "application/json",
+            headers(
+                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request"),
+                ("x-cache" = String, description = "`hit` or `miss`"),
+                ("cache-control" = String, description = "`public, max-age=31536000, immutable`")
+            ),
+            example = json!({
+                "theta_target": -0.4435138550472268,
+                "ramp_duration": 0.1181637517,
+                "trajectories": [{"theta_start": -0.3, "theta_dot_start": -1.0, "outcome": "reaches_target", "end_time": 0.12, "acceleration_sign_changes": 1, "t": [], "theta": [], "theta_dot": []}],
+                "vector_field": {"time": 0.059, "theta": [], "theta_dot": [], "theta_ddot": []},
+                "nullclines": [],
+                "equilibria": [],
+                "meta": {"version": "0.1.0", "request_hash": "…"}
+            })
+        ),
+        (status = 304, description = "Not modified: `If-None-Match` named this request's ETag"),
+        (status = 400, description = "Malformed JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 406, description = "`Accept` does not allow JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "Body larger than the limit (1 MiB by default)", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "`Content-Type` is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "Invalid input (`errors` names each field), or `forcing: ramp` with a base that has no DSP (`detail` says why)",
+            body = Problem, content_type = "application/problem+json",
+            example = json!({"type": "urn:double-support:problem:invalid-input", "title": "invalid input", "status": 422,
+                "detail": "horizon: must be > 0 s and <= 30 s, got -1",
+                "errors": [{"field": "horizon", "message": "must be > 0 s and <= 30 s, got -1"}]})),
+        (status = 500, description = "Internal error; nothing internal is sent", body = Problem, content_type = "application/problem+json"),
+        (status = 503, description = "Busy (retry after `Retry-After` seconds) or past the deadline", body = Problem, content_type = "application/problem+json",
+            headers(("retry-after" = u64, description = "Seconds to wait, when busy")))
+    )
+)]
+pub async fn phase_plane(
+    state: State<AppState>,
+    headers: HeaderMap,
+    body: Result<Bytes, BytesRejection>,
+) -> Response {
+    answer::<PreparedPhasePlane>(state, headers, body).await
 }
 
 /// Liveness: the process answers.

@@ -20,6 +20,8 @@ use super::handlers::{self, HealthDto};
     ),
     paths(
         handlers::solve,
+        handlers::sweep,
+        handlers::phase_plane,
         handlers::healthz,
         handlers::readyz,
         handlers::metrics,

@@ -148,6 +148,8 @@ pub fn router(state: AppState) -> Router {
     let swagger = SwaggerUi::new("/docs").config(Config::new(["/openapi.json"]));
     Router::new()
         .route("/solve", post(handlers::solve))
+        .route("/sweep", post(handlers::sweep))
+        .route("/phase-plane", post(handlers::phase_plane))
         .route("/healthz", get(handlers::healthz))
         .route("/readyz", get(handlers::readyz))
         .route("/metrics", get(handlers::metrics))
