@@ -172,7 +172,10 @@ pub fn router(state: AppState) -> Router {
                                 .unwrap_or("-");
                             tracing::info_span!("request", method = %request.method(), uri = %request.uri(), request_id = %id)
                         })
-                        .on_response(DefaultOnResponse::new().level(Level::INFO)),
+                        .on_response(DefaultOnResponse::new().level(Level::INFO))
+                        // The response line has the status already; a 503 under load is not
+                        // an error of the service, and a 500 is logged where it happens.
+                        .on_failure(()),
                 )
                 .layer(PropagateRequestIdLayer::new(x_request_id))
                 .layer(CatchPanicLayer::custom(|_panic| {
