@@ -545,6 +545,7 @@ async fn metrics_count_requests_by_route_and_status_and_solver_time() {
         "double_support_solver_duration_seconds_count{route=\"/solve\"} 1\n",
         "double_support_cache_hits_total 1\n",
         "double_support_cache_misses_total 1\n",
+        "double_support_cache_entries 1\n",
     ] {
         assert!(text.contains(line), "missing {line:?} in\n{text}");
     }

@@ -95,7 +95,12 @@ impl ResponseCache {
         Ok((entry.into_value(), hit))
     }
 
-    /// Entries held (approximate: moka applies evictions lazily).
+    /// Applies moka's pending bookkeeping, so that the counts below are current.
+    pub async fn sync(&self) {
+        self.inner.run_pending_tasks().await;
+    }
+
+    /// Entries held (approximate: moka applies evictions lazily; see [`Self::sync`]).
     pub fn entry_count(&self) -> u64 {
         self.inner.entry_count()
     }

@@ -524,6 +524,7 @@ pub async fn readyz(State(state): State<AppState>) -> Response {
         content_type = "text/plain; version=0.0.4",
         example = json!("# TYPE double_support_cache_hits_total counter\ndouble_support_cache_hits_total 3\n"))))]
 pub async fn metrics(State(state): State<AppState>) -> Response {
+    state.cache().sync().await;
     (
         [(
             header::CONTENT_TYPE,
