@@ -623,6 +623,38 @@ async fn configured_cors_origins_are_allowed_and_others_are_not() {
 }
 
 #[tokio::test]
+async fn compressed_forms_are_made_once_and_served_from_the_cache() {
+    use std::io::Read;
+    let app = app();
+    let with = |encoding: &str| {
+        Request::post("/solve")
+            .header(header::CONTENT_TYPE, "application/json")
+            .header(header::ACCEPT_ENCODING, encoding)
+            .body(Body::from("{}"))
+            .unwrap()
+    };
+    let plain = send(&app, post_json("/solve", "{}")).await;
+    let gzip = send(&app, with("gzip")).await;
+    let gzip_again = send(&app, with("gzip")).await;
+    assert_eq!(gzip.header("content-encoding"), "gzip");
+    assert_eq!(gzip_again.header("x-cache"), "hit");
+    assert_eq!(gzip.body, gzip_again.body);
+    let mut text = Vec::new();
+    flate2::read::GzDecoder::new(&gzip.body[..])
+        .read_to_end(&mut text)
+        .unwrap();
+    assert_eq!(text, plain.body);
+    let br = send(&app, with("gzip, br")).await;
+    assert_eq!(br.header("content-encoding"), "br");
+    let mut text = Vec::new();
+    brotli::Decompressor::new(&br.body[..], 4096)
+        .read_to_end(&mut text)
+        .unwrap();
+    assert_eq!(text, plain.body);
+    assert_eq!(br.header("etag"), plain.header("etag"));
+}
+
+#[tokio::test]
 async fn responses_are_compressed_when_the_client_accepts_gzip_and_carry_a_request_id() {
     let request = Request::post("/solve")
         .header(header::CONTENT_TYPE, "application/json")

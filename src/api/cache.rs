@@ -3,6 +3,7 @@
 //! identical requests are computed once (moka's entry API runs one initializer and makes the
 //! others wait for its value). Only deterministic answers are stored: a 200, or a 422 saying
 //! the inputs have no DSP; a busy service, a deadline or an internal error is never cached.
+//! Compressed forms are stored beside the body, so a hit never compresses again.
 
 use std::sync::Arc;
 
@@ -41,7 +42,30 @@ pub struct CacheKey {
     pub hash: String,
 }
 
-/// A computed answer, ready to send as is.
+/// A content coding of a body (RFC 9110 §8.4.1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Encoding {
+    /// As is.
+    Identity,
+    /// `gzip`.
+    Gzip,
+    /// `br`.
+    Brotli,
+}
+
+impl Encoding {
+    /// The `Content-Encoding` value, if any.
+    pub fn header(self) -> Option<&'static str> {
+        match self {
+            Encoding::Identity => None,
+            Encoding::Gzip => Some("gzip"),
+            Encoding::Brotli => Some("br"),
+        }
+    }
+}
+
+/// A computed answer, ready to send as is, with the compressed forms made so far (each is made
+/// once, on the first request that accepts it, and stored with the entry).
 #[derive(Debug, Clone)]
 pub struct Cached {
     /// 200, or 422 for inputs without a DSP.
@@ -50,6 +74,39 @@ pub struct Cached {
     pub content_type: &'static str,
     /// The serialized body; cloning shares it.
     pub body: Bytes,
+    /// `body` gzip-compressed, once asked for.
+    pub gzip: Option<Bytes>,
+    /// `body` brotli-compressed, once asked for.
+    pub brotli: Option<Bytes>,
+}
+
+impl Cached {
+    /// A fresh answer, not yet compressed.
+    pub fn new(status: StatusCode, content_type: &'static str, body: Bytes) -> Self {
+        Cached {
+            status,
+            content_type,
+            body,
+            gzip: None,
+            brotli: None,
+        }
+    }
+
+    /// The body in `encoding`, if made.
+    pub fn encoded(&self, encoding: Encoding) -> Option<&Bytes> {
+        match encoding {
+            Encoding::Identity => Some(&self.body),
+            Encoding::Gzip => self.gzip.as_ref(),
+            Encoding::Brotli => self.brotli.as_ref(),
+        }
+    }
+
+    /// Bytes held.
+    fn weight(&self) -> usize {
+        self.body.len()
+            + self.gzip.as_ref().map_or(0, Bytes::len)
+            + self.brotli.as_ref().map_or(0, Bytes::len)
+    }
 }
 
 /// A byte-bounded, single-flight cache of answers.
@@ -68,7 +125,7 @@ impl ResponseCache {
         let inner = moka::future::Cache::builder()
             .max_capacity(max_bytes)
             .weigher(|key: &CacheKey, value: &Cached| {
-                let weight = value.body.len() + key.hash.len() + ENTRY_OVERHEAD;
+                let weight = value.weight() + key.hash.len() + ENTRY_OVERHEAD;
                 u32::try_from(weight).unwrap_or(u32::MAX)
             })
             .build();
@@ -93,6 +150,11 @@ impl ResponseCache {
             .map_err(|e: Arc<ApiError>| (*e).clone())?;
         let hit = !entry.is_fresh();
         Ok((entry.into_value(), hit))
+    }
+
+    /// Stores `value` under `key` (re-weighed), e.g. with a compressed form added.
+    pub async fn insert(&self, key: CacheKey, value: Cached) {
+        self.inner.insert(key, value).await;
     }
 
     /// Applies moka's pending bookkeeping, so that the counts below are current.

@@ -13,7 +13,7 @@ use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use utoipa::ToSchema;
 
-use super::cache::{CacheKey, Cached, Format};
+use super::cache::{CacheKey, Cached, Encoding, Format};
 use super::error::{ApiError, Problem};
 use super::router::AppState;
 use super::service::{self, Prepared, PreparedPhasePlane, PreparedSolve, PreparedSweep};
@@ -224,26 +224,60 @@ async fn answer_inner<E: Endpoint>(
     };
     let (cached, hit) = state
         .cache()
-        .get_or_compute(key, compute(state.clone(), prepared, format))
+        .get_or_compute(key.clone(), compute(state.clone(), prepared, format))
         .await?;
     if hit {
         state.metrics().cache_hit();
     } else {
         state.metrics().cache_miss();
     }
+    let (encoding, body) = encoded(state, key, &cached, super::encoding::negotiate(headers)).await;
     let mut response = Response::builder()
         .status(cached.status)
         .header(header::CONTENT_TYPE, cached.content_type)
         .header(X_CACHE, if hit { "hit" } else { "miss" })
-        .header(header::VARY, "accept");
+        .header(header::VARY, "accept, accept-encoding");
+    if let Some(coding) = encoding.header() {
+        // The compression layer leaves a response that has a Content-Encoding alone.
+        response = response.header(header::CONTENT_ENCODING, coding);
+    }
     if cached.status == StatusCode::OK {
         response = response
             .header(header::ETAG, etag)
             .header(header::CACHE_CONTROL, IMMUTABLE);
     }
-    Ok(response
-        .body(Body::from(cached.body))
-        .expect("valid response"))
+    Ok(response.body(Body::from(body)).expect("valid response"))
+}
+
+/// The cached body in the coding the client prefers: made on a blocking thread and stored with
+/// the entry the first time it is asked for, then served from the cache.
+async fn encoded(
+    state: &AppState,
+    key: CacheKey,
+    cached: &Cached,
+    wanted: Encoding,
+) -> (Encoding, Bytes) {
+    if wanted == Encoding::Identity || cached.body.len() < super::encoding::MIN_COMPRESSED_LEN {
+        return (Encoding::Identity, cached.body.clone());
+    }
+    if let Some(body) = cached.encoded(wanted) {
+        return (wanted, body.clone());
+    }
+    let identity = cached.body.clone();
+    let Ok(compressed) =
+        tokio::task::spawn_blocking(move || super::encoding::compress(&identity, wanted)).await
+    else {
+        return (Encoding::Identity, cached.body.clone());
+    };
+    let compressed = Bytes::from(compressed);
+    let mut updated = cached.clone();
+    match wanted {
+        Encoding::Gzip => updated.gzip = Some(compressed.clone()),
+        Encoding::Brotli => updated.brotli = Some(compressed.clone()),
+        Encoding::Identity => {}
+    }
+    state.cache().insert(key, updated).await;
+    (wanted, compressed)
 }
 
 /// Runs one request on a blocking thread under a solver permit and a deadline, and serializes
@@ -272,17 +306,17 @@ async fn compute<E: Endpoint>(
     })
     .await;
     match joined {
-        Ok(Ok(body)) => Ok(Cached {
-            status: StatusCode::OK,
-            content_type: format.content_type(),
-            body: Bytes::from(body),
-        }),
+        Ok(Ok(body)) => Ok(Cached::new(
+            StatusCode::OK,
+            format.content_type(),
+            Bytes::from(body),
+        )),
         // No DSP is the answer for these inputs, every time: worth caching.
-        Ok(Err(error @ ApiError::NoDsp(_))) => Ok(Cached {
-            status: StatusCode::UNPROCESSABLE_ENTITY,
-            content_type: PROBLEM_JSON,
-            body: Bytes::from(serde_json::to_vec(&error.problem()).expect("problems serialize")),
-        }),
+        Ok(Err(error @ ApiError::NoDsp(_))) => Ok(Cached::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            PROBLEM_JSON,
+            Bytes::from(serde_json::to_vec(&error.problem()).expect("problems serialize")),
+        )),
         Ok(Err(ApiError::Deadline(None))) => Err(ApiError::Deadline(Some(millis(deadline)))),
         Ok(Err(error)) => Err(error),
         Err(join) => {

@@ -6,6 +6,7 @@
 pub mod cache;
 pub mod config;
 pub mod csv;
+pub mod encoding;
 pub mod error;
 pub mod handlers;
 pub mod metrics;
