@@ -60,10 +60,14 @@ impl Server {
         (status, head.to_ascii_lowercase(), body.to_string())
     }
 
-    fn terminate(mut self) -> std::process::ExitStatus {
+    fn send_sigterm(&self) {
         let pid = self.child.id().to_string();
         let killed = Command::new("kill").args(["-TERM", &pid]).status().unwrap();
         assert!(killed.success());
+    }
+
+    fn terminate(mut self) -> std::process::ExitStatus {
+        self.send_sigterm();
         self.child.wait().unwrap()
     }
 }
@@ -150,4 +154,28 @@ fn the_healthcheck_subcommand_succeeds_against_a_running_server_and_fails_withou
         .status()
         .unwrap();
     assert!(!after.success());
+}
+
+#[test]
+fn a_request_in_flight_at_sigterm_is_answered_before_the_binary_exits() {
+    let mut server = Server::start();
+    // Send the head and half the body: the request is in the handler, waiting for the rest.
+    let mut stream = TcpStream::connect(&server.address).unwrap();
+    write!(
+        stream,
+        "POST /solve HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: 2\r\n\r\n{{"
+    )
+    .unwrap();
+    stream.flush().unwrap();
+    // A full exchange on another connection, so the server has surely read the first head.
+    let (status, _, _) = server.request("GET", "/healthz", &[], "");
+    assert_eq!(status, 200);
+    server.send_sigterm();
+    stream.write_all(b"}").unwrap();
+    let mut raw = String::new();
+    stream.read_to_string(&mut raw).unwrap();
+    assert!(raw.starts_with("HTTP/1.1 200 OK"), "{raw:.200}");
+    assert!(raw.contains("\"duration\":0.118"), "{raw:.400}");
+    let exit = server.child.wait().unwrap();
+    assert!(exit.success(), "exit status {exit:?}");
 }

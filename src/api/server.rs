@@ -38,6 +38,8 @@ pub fn serve(args: ServeArgs) -> ExitCode {
         }
     };
     runtime.block_on(async move {
+        // Installed before the address is printed: a SIGTERM from then on is a graceful stop.
+        let terminate = terminate_signal();
         let listener = match tokio::net::TcpListener::bind(args.bind).await {
             Ok(l) => l,
             Err(e) => {
@@ -53,7 +55,7 @@ pub fn serve(args: ServeArgs) -> ExitCode {
         let state = AppState::new(config);
         let app = router(state.clone());
         let served = axum::serve(listener, app)
-            .with_graceful_shutdown(shutdown_signal(state))
+            .with_graceful_shutdown(shutdown_signal(state, terminate))
             .await;
         match served {
             Ok(()) => {
@@ -68,22 +70,38 @@ pub fn serve(args: ServeArgs) -> ExitCode {
     })
 }
 
+#[cfg(unix)]
+type TerminateSignal = Option<tokio::signal::unix::Signal>;
+#[cfg(not(unix))]
+type TerminateSignal = ();
+
+#[cfg(unix)]
+fn terminate_signal() -> TerminateSignal {
+    tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()).ok()
+}
+
+#[cfg(not(unix))]
+fn terminate_signal() -> TerminateSignal {}
+
 /// Resolves on SIGTERM or Ctrl-C, after marking the service not ready.
-async fn shutdown_signal(state: AppState) {
+async fn shutdown_signal(state: AppState, terminate: TerminateSignal) {
     let ctrl_c = async {
         let _ = tokio::signal::ctrl_c().await;
     };
     #[cfg(unix)]
-    let terminate = async {
-        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            Ok(mut s) => {
+    let terminate = async move {
+        match terminate {
+            Some(mut s) => {
                 s.recv().await;
             }
-            Err(_) => std::future::pending().await,
+            None => std::future::pending().await,
         }
     };
     #[cfg(not(unix))]
-    let terminate = std::future::pending::<()>();
+    let terminate = {
+        let () = terminate;
+        std::future::pending::<()>()
+    };
     tokio::select! {
         () = ctrl_c => {},
         () = terminate => {},
