@@ -117,7 +117,7 @@ pub struct NumericsDto {
     #[schema(example = 5.0)]
     pub duration_max: Option<f64>,
     /// Trial durations in the scan for sign changes of ε, geometrically spaced (4 to 2000).
-    /// Default 48.
+    /// Default 24.
     #[schema(example = 48)]
     pub scan_points: Option<usize>,
 }

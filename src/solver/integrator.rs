@@ -100,6 +100,21 @@ impl<const N: usize> Dense<N> {
         y = (y + f[0]) * s;
         y + self.y_old
     }
+
+    /// Component `i` of the interpolated state at `t`: the same polynomial, one component.
+    pub fn eval_component(&self, t: f64, i: usize) -> f64 {
+        let s = (t - self.t_old) / self.h;
+        let s1 = 1.0 - s;
+        let f = &self.coefficients;
+        let mut y = f[6][i] * s;
+        y = (y + f[5][i]) * s1;
+        y = (y + f[4][i]) * s;
+        y = (y + f[3][i]) * s1;
+        y = (y + f[2][i]) * s;
+        y = (y + f[1][i]) * s1;
+        y = (y + f[0][i]) * s;
+        y + self.y_old[i]
+    }
 }
 
 /// One accepted step, as the observer sees it.

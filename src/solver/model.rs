@@ -47,21 +47,25 @@ impl Model {
 
     /// Rear-leg length `r_R = √(y0² + x²)`, m.
     pub fn rear_length(&self, x: f64) -> f64 {
-        self.params.hip_height.hypot(x)
+        let y0 = self.params.hip_height;
+        (y0 * y0 + x * x).sqrt()
     }
 
     /// Front-leg length `r_F = √(y0² + (L − x)²)`, m.
     pub fn front_length(&self, x: f64) -> f64 {
-        self.params
-            .hip_height
-            .hypot(self.params.foot_separation - x)
+        let (y0, ahead) = (self.params.hip_height, self.params.foot_separation - x);
+        (y0 * y0 + ahead * ahead).sqrt()
     }
 
     /// `ẍ` for a front force `front_force`: MODEL.md §3's tangential equation in `x`.
     pub fn hip_acceleration(&self, x: f64, front_force: f64) -> f64 {
+        self.hip_acceleration_with(x, front_force, self.front_length(x))
+    }
+
+    /// `ẍ` given the front leg's length `r_F` at `x`.
+    pub fn hip_acceleration_with(&self, x: f64, front_force: f64, front_length: f64) -> f64 {
         let p = &self.params;
-        p.gravity / p.hip_height * x
-            - front_force / p.mass * p.foot_separation / self.front_length(x)
+        p.gravity / p.hip_height * x - front_force / p.mass * p.foot_separation / front_length
     }
 
     /// `∂ẍ/∂x`, for the variational equations of the shooting.
@@ -81,56 +85,48 @@ impl Model {
     }
 
     /// Every quantity of MODEL.md §5 at time `t`, hip position `x` and velocity `v`, during a DSP
-    /// of `duration`.
+    /// of `duration`. Computed algebraically from `x` (two arctangents and two square roots, no
+    /// other trigonometry): `tan θ_R = −x / y0`, `cos θ_R = y0 / r_R`, `sin θ_R = −x / r_R`, and
+    /// likewise for the front leg with `L − x`. The tests check every figure against §3 written
+    /// out literally ([`theta_rear_acceleration`], [`rear_force`]).
     pub fn instant(&self, t: f64, x: f64, v: f64, duration: f64) -> Instant {
         let p = &self.params;
         let y0 = p.hip_height;
-        let lambda = p.foot_separation / y0;
         let front_force = self.front_force(t, duration);
 
-        // Angles: tan θ_R = −x / y0; the closed chain gives tan θ_F = tan θ_R + L / y0.
-        let tan_rear = -x / y0;
-        let tan_front = tan_rear + lambda;
-        let theta_rear = tan_rear.atan();
-        let theta_front = tan_front.atan();
-        let (sin_rear, cos_rear) = theta_rear.sin_cos();
-        let (sin_front, cos_front) = theta_front.sin_cos();
+        let inv_y0 = 1.0 / y0;
+        let length_rear = (y0 * y0 + x * x).sqrt();
+        let ahead = p.foot_separation - x;
+        let length_front = (y0 * y0 + ahead * ahead).sqrt();
+        let (inv_rear, inv_front) = (1.0 / length_rear, 1.0 / length_front);
+        let (cos_rear, sin_rear, tan_rear) = (y0 * inv_rear, -x * inv_rear, -x * inv_y0);
+        let (cos_front, sin_front, tan_front) = (y0 * inv_front, ahead * inv_front, ahead * inv_y0);
 
-        // Rates: θ̇ = d/dt atan(u) = u̇ / (1 + u²), with u̇ = −v / y0 for both legs.
-        let u_dot = -v / y0;
-        let theta_dot_rear = u_dot * cos_rear * cos_rear;
-        let theta_dot_front = u_dot * cos_front * cos_front;
-        // MODEL.md §3, tangential, solved for θ̈_R.
-        let theta_ddot_rear = theta_rear_acceleration(p, theta_rear, theta_dot_rear, front_force);
-        // θ̈_F from θ̇_F = θ̇_R cos² θ_F / cos² θ_R (MODEL.md §5), differentiated: with
-        // u_F = tan θ_F, ü_F = ü_R, and θ̈ = ü cos² θ − 2 u u̇² cos⁴ θ.
-        let u_ddot = theta_ddot_rear / (cos_rear * cos_rear)
-            + 2.0 * tan_rear * theta_dot_rear * theta_dot_rear / (cos_rear * cos_rear);
+        // With u = tan θ (u_F = u_R + L/y0): u̇ = −ẋ/y0, ü = −ẍ/y0 for both legs, and
+        // θ̇ = u̇ cos² θ, θ̈ = ü cos² θ − 2 u u̇² cos⁴ θ.
+        let acceleration = self.hip_acceleration_with(x, front_force, length_front);
+        let u_dot = -v * inv_y0;
+        let u_ddot = -acceleration * inv_y0;
+        let (c2_rear, c2_front) = (cos_rear * cos_rear, cos_front * cos_front);
+        let theta_dot_rear = u_dot * c2_rear;
+        let theta_dot_front = u_dot * c2_front;
+        let theta_ddot_rear = u_ddot * c2_rear - 2.0 * tan_rear * u_dot * u_dot * c2_rear * c2_rear;
         let theta_ddot_front =
-            u_ddot * cos_front * cos_front - 2.0 * tan_front * u_dot * u_dot * cos_front.powi(4);
+            u_ddot * c2_front - 2.0 * tan_front * u_dot * u_dot * c2_front * c2_front;
 
-        let length_rear = y0 / cos_rear;
-        let length_front = y0 / cos_front;
-        // ṙ = y0 (sin θ / cos² θ) θ̇ (MODEL.md §5).
-        let length_rate_rear = y0 * sin_rear / (cos_rear * cos_rear) * theta_dot_rear;
-        let length_rate_front = y0 * sin_front / (cos_front * cos_front) * theta_dot_front;
-
-        // MODEL.md §3, radial, solved for the rear force (inverse dynamics, eq. 20).
-        let force_rear = rear_force(
-            p,
-            theta_rear,
-            theta_dot_rear,
-            theta_ddot_rear,
-            front_force,
-            theta_front,
-        );
+        // ṙ_R = x ẋ / r_R (= y0 (s/c²) θ̇_R), ṙ_F = −(L − x) ẋ / r_F.
+        let length_rate_rear = x * v * inv_rear;
+        let length_rate_front = -ahead * v * inv_front;
+        // The rear force of §3's inverse dynamics, in the closed form the motion makes it take
+        // (vertical balance, MODEL.md §6).
+        let force_rear = (p.mass * p.gravity - front_force * cos_front) * length_rear * inv_y0;
 
         Instant {
             t,
-            theta_rear,
+            theta_rear: tan_rear.atan(),
             theta_dot_rear,
             theta_ddot_rear,
-            theta_front,
+            theta_front: tan_front.atan(),
             theta_dot_front,
             theta_ddot_front,
             length_rear,
@@ -307,6 +303,27 @@ mod tests {
             let literal = theta_rear_acceleration(&m.params, theta, theta_dot, f);
             prop_assert!((literal - expected).abs() <= 1e-9 * (1.0 + expected.abs()),
                 "{literal} vs {expected}");
+        }
+
+        /// Every angle-form figure of an instant against §3 written out literally.
+        #[test]
+        fn instants_agree_with_the_literal_equations_of_motion(
+            x in -2.0f64..2.0, v in 0.01f64..5.0, t in 0.0f64..1.0,
+        ) {
+            let m = paper();
+            let i = m.instant(t, x, v, 1.0);
+            let literal = theta_rear_acceleration(&m.params, i.theta_rear, i.theta_dot_rear, i.force_front);
+            prop_assert!((literal - i.theta_ddot_rear).abs() < 1e-9 * (1.0 + literal.abs()));
+            let force = rear_force(&m.params, i.theta_rear, i.theta_dot_rear, i.theta_ddot_rear,
+                i.force_front, i.theta_front);
+            prop_assert!((force - i.force_rear).abs() < 1e-9 * (1.0 + force.abs()), "{force} vs {}", i.force_rear);
+            // MODEL.md §5: θ̇_F = θ̇_R cos² θ_F / cos² θ_R, ṙ = y0 (s/c²) θ̇, V = |θ̇_R| y0 / c².
+            let (cr, cf) = (i.theta_rear.cos(), i.theta_front.cos());
+            prop_assert!((i.theta_dot_front - i.theta_dot_rear * cf * cf / (cr * cr)).abs() < 1e-12);
+            let y0 = m.params.hip_height;
+            prop_assert!((i.length_rate_rear - y0 * i.theta_rear.sin() / (cr * cr) * i.theta_dot_rear).abs() < 1e-12);
+            prop_assert!((i.length_rate_front - y0 * i.theta_front.sin() / (cf * cf) * i.theta_dot_front).abs() < 1e-12);
+            prop_assert!((i.speed - i.theta_dot_rear.abs() * y0 / (cr * cr)).abs() < 1e-12);
         }
 
         /// MODEL.md §6: F_R cos θ_R + F_F cos θ_F = m g at every instant, with F_R from §3's

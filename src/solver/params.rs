@@ -376,7 +376,7 @@ impl Default for NumericsInput {
 }
 
 /// Trial durations of the default scan.
-pub const DEFAULT_SCAN_POINTS: usize = 48;
+pub const DEFAULT_SCAN_POINTS: usize = 24;
 
 /// A moment after which the solver abandons its work; `Deadline::default()` never comes.
 /// The solver checks it between trial integrations (each one is bounded by

@@ -40,6 +40,53 @@ impl System<2> for Motion<'_> {
     }
 }
 
+/// The motion with its sensitivity, `(x, ẋ, ∂x/∂t_f, ∂ẋ/∂t_f)`, for the loose first Newton
+/// iterations.
+struct Sensitive<'a> {
+    model: &'a Model,
+    duration: f64,
+}
+
+impl System<4> for Sensitive<'_> {
+    fn rhs(&self, t: f64, y: &State<4>) -> State<4> {
+        let m = self.model;
+        let p = &m.params;
+        let force = m.front_force(t, self.duration);
+        let front_length = m.front_length(y[0]);
+        let a = m.hip_acceleration_with(y[0], force, front_length);
+        let a_duration = force / self.duration / p.mass * p.foot_separation / front_length;
+        State::<4>::new(
+            y[1],
+            a,
+            y[3],
+            m.hip_acceleration_dx(y[0], force) * y[2] + a_duration,
+        )
+    }
+}
+
+/// A trial with sensitivity but without quadratures: the miss `x_f − x(t_f)` and its
+/// derivative, `None` for a trial that turned back, lay flat or failed.
+fn newton_trial(model: &Model, tolerances: Tolerances, duration: f64) -> (f64, Option<f64>) {
+    let system = Sensitive { model, duration };
+    let x_flat = model.params.hip_height * flat_angle(model).tan();
+    let start = State::<4>::new(model.hip_start, model.hip_velocity_start, 0.0, 0.0);
+    let mut missed = false;
+    let result = integrate(&system, 0.0, start, duration, tolerances, |step| {
+        if step.y_new[1] <= 0.0 || step.y_new[0].abs() >= x_flat {
+            missed = true;
+            return Control::Stop;
+        }
+        Control::Continue
+    });
+    match result {
+        Ok(end) => {
+            let miss = model.hip_end - end.y[0];
+            (miss, (!missed).then(|| -(end.y[1] + end.y[2])))
+        }
+        Err(_) => (f64::NAN, None),
+    }
+}
+
 /// Components of the full state.
 pub(crate) mod component {
     /// Hip position `x`, m.
@@ -82,11 +129,13 @@ impl System<FULL> for FullMotion<'_> {
         let force = m.front_force(t, self.duration);
         let front_length = m.front_length(x);
         let rear_length = m.rear_length(x);
-        let a = m.hip_acceleration(x, force);
+        let a = m.hip_acceleration_with(x, force, front_length);
         let a_x = m.hip_acceleration_dx(x, force);
         // ∂ẍ/∂t_f: F_F = t F_iSSP / t_f, so ∂F_F/∂t_f = −F_F / t_f.
         let a_duration = force / self.duration / p.mass * p.foot_separation / front_length;
-        let rear_force = m.rear_force_balance(x, force);
+        // F_R = (m g − F_F y0 / r_F) r_R / y0 (vertical balance, MODEL.md §6).
+        let rear_force =
+            (p.mass * p.gravity - force * p.hip_height / front_length) * rear_length / p.hip_height;
         // ṙ_R = x ẋ / r_R, ṙ_F = −(L − x) ẋ / r_F.
         let power_rear = rear_force * x * v / rear_length;
         let power_front = -force * (p.foot_separation - x) * v / front_length;
@@ -113,11 +162,22 @@ pub struct DenseSolution {
 impl DenseSolution {
     /// The state at `t`, inside the integrated span.
     pub fn eval(&self, t: f64) -> State<FULL> {
-        let i = self
-            .segments
+        self.segments[self.segment_at(t)].eval(t)
+    }
+
+    /// The hip's position and velocity `(x, ẋ)` at `t`: all that the §5 quantities need.
+    pub fn eval_motion(&self, t: f64) -> (f64, f64) {
+        let s = &self.segments[self.segment_at(t)];
+        (
+            s.eval_component(t, component::X),
+            s.eval_component(t, component::V),
+        )
+    }
+
+    fn segment_at(&self, t: f64) -> usize {
+        self.segments
             .partition_point(|s| s.t_end() < t)
-            .min(self.segments.len() - 1);
-        self.segments[i].eval(t)
+            .min(self.segments.len() - 1)
     }
 
     /// The steps, in order.
@@ -184,19 +244,16 @@ pub fn scan_trial(model: &Model, numerics: &Numerics, duration: f64) -> ScanPoin
         duration,
         scan_tolerances(numerics),
         |step| {
+            // Only the sign is read from a scan trial; the crossing time, linearly interpolated
+            // between the step's ends, only seeds the Newton iteration.
             if step.y_new[0] >= x_end && step.y_old[0] < x_end {
-                let (a, b) = (step.t_old, step.t_new);
-                let (ga, gb) = (step.y_old[0] - x_end, step.y_new[0] - x_end);
-                let dense = step.dense();
-                end =
-                    TrialEnd::Crossed(locate_crossing(|t| dense.eval(t)[0] - x_end, a, b, ga, gb));
+                let f = (x_end - step.y_old[0]) / (step.y_new[0] - step.y_old[0]);
+                end = TrialEnd::Crossed(step.t_old + f * (step.t_new - step.t_old));
                 return Control::Stop;
             }
             if step.y_new[1] <= 0.0 {
-                let (a, b) = (step.t_old, step.t_new);
-                let (ga, gb) = (step.y_old[1], step.y_new[1]);
-                let dense = step.dense();
-                end = TrialEnd::TurnedBack(locate_crossing(|t| dense.eval(t)[1], a, b, ga, gb));
+                let f = step.y_old[1] / (step.y_old[1] - step.y_new[1]);
+                end = TrialEnd::TurnedBack(step.t_old + f * (step.t_new - step.t_old));
                 return Control::Stop;
             }
             Control::Continue
@@ -436,15 +493,38 @@ fn converge(
         f_lo,
         f_hi,
     };
+    // Loose iterations first (cheap, without quadratures), then the user's tolerance from there:
+    // Newton converges quadratically, so two full trials usually finish it.
+    let loose = safeguarded_newton(
+        |d| newton_trial(model, scan_tolerances(numerics), d),
+        bracket,
+        start,
+        1e-7 * hi.duration,
+        40,
+    );
+    let start = loose.map_or(start, |r| r.x);
     let mut last: Option<FullTrial> = None;
     let mut expired = false;
-    let xtol = (numerics.rtol * 1e-3).max(1e-15) * hi.duration;
+    // The accepted duration is within one (quadratically small) Newton step of the root; the
+    // step is allowed a tenth of the relative tolerance.
+    let xtol = (numerics.rtol * 0.1).max(1e-15) * hi.duration;
+    let fine = Tolerances {
+        rtol: numerics.rtol,
+        atol: numerics.atol,
+    };
+    let mut calls = 0;
     let root = safeguarded_newton(
         |d| {
             if numerics.deadline.expired() {
                 // Stop the iteration: a zero ends it at once.
                 expired = true;
                 return (0.0, None);
+            }
+            // The first step from the loose root needs no quadratures; the trial it leads to
+            // is, almost always, the solution itself.
+            calls += 1;
+            if calls == 1 {
+                return newton_trial(model, fine, d);
             }
             let trial = full_trial(model, numerics, d);
             let out = (trial.miss, trial.derivative);

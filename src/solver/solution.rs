@@ -195,7 +195,7 @@ pub struct Solution {
 }
 
 /// Sub-points per integration step at which signals are sampled to find their zeros and extrema.
-const PROBES_PER_STEP: usize = 8;
+const PROBES_PER_STEP: usize = 4;
 
 /// Solves the DSP for `params`.
 pub fn solve(
@@ -212,9 +212,9 @@ pub fn solve(
         solution: &shooting.solution.solution,
     };
     let end_state = shooting.solution.final_state;
-    let probes = reader.probe_times();
+    let probes = reader.probes();
 
-    let start = reader.instant_of(0.0, &reader.state(0.0));
+    let start = reader.instant(0.0);
     let end = reader.instant_of(duration, &end_state);
     let force_rear_min = reader.extremum(&probes, |i| i.force_rear, false);
     let force_rear_max = reader.extremum(&probes, |i| i.force_rear, true);
@@ -245,16 +245,7 @@ pub fn solve(
     };
     let constraints = reader.constraints(&probes);
 
-    let trajectory = (0..options.samples)
-        .map(|k| {
-            if k + 1 == options.samples {
-                end
-            } else {
-                let t = duration * k as f64 / (options.samples - 1) as f64;
-                reader.instant_of(t, &reader.state(t))
-            }
-        })
-        .collect();
+    let trajectory = reader.samples(options.samples, end);
     let epsilon_curve = epsilon_curve(&model, numerics, duration, options.epsilon_curve);
 
     Ok(Solution {
@@ -327,47 +318,86 @@ impl Reader<'_> {
     }
 
     fn instant(&self, t: f64) -> Instant {
-        self.instant_of(t, &self.state(t))
+        let (x, v) = self.solution.eval_motion(t);
+        self.model.instant(t, x, v, self.duration)
     }
 
-    /// Times at which to sample a signal: every step's ends and interior sub-points.
-    fn probe_times(&self) -> Vec<f64> {
-        let mut times = vec![0.0];
+    /// `count` evenly spaced instants over `[0, t_f]`, walking the steps in order; the last is
+    /// `end`, the converged trial's own end state.
+    fn samples(&self, count: usize, end: Instant) -> Vec<Instant> {
+        let segments = self.solution.segments();
+        let mut out = Vec::with_capacity(count);
+        let mut i = 0;
+        for k in 0..count - 1 {
+            let t = self.duration * k as f64 / (count - 1) as f64;
+            while i + 1 < segments.len() && segments[i].t_end() < t {
+                i += 1;
+            }
+            let s = &segments[i];
+            let (x, v) = (
+                s.eval_component(t, component::X),
+                s.eval_component(t, component::V),
+            );
+            out.push(self.model.instant(t, x, v, self.duration));
+        }
+        out.push(end);
+        out
+    }
+
+    /// The solution sampled at every step's ends and interior sub-points, once, for every
+    /// signal's zeros and extrema.
+    fn probes(&self) -> Vec<Instant> {
+        let mut probes = Vec::with_capacity(1 + self.solution.segments().len() * PROBES_PER_STEP);
+        probes.push(self.instant(0.0));
         for s in self.solution.segments() {
             let (a, b) = (s.t_start(), s.t_end());
             for k in 1..=PROBES_PER_STEP {
-                times.push(a + (b - a) * k as f64 / PROBES_PER_STEP as f64);
+                let t = if k == PROBES_PER_STEP {
+                    b
+                } else {
+                    a + (b - a) * k as f64 / PROBES_PER_STEP as f64
+                };
+                let (x, v) = (
+                    s.eval_component(t, component::X),
+                    s.eval_component(t, component::V),
+                );
+                probes.push(self.model.instant(t, x, v, self.duration));
             }
         }
-        if let Some(last) = times.last_mut() {
-            *last = self.duration;
-        }
-        times
+        probes
     }
 
     /// The least (or greatest) value of `g` over the DSP: the best probe, refined by
     /// golden-section search between its neighbours. Returns `(time, value)`.
-    fn extremum(&self, probes: &[f64], g: impl Fn(&Instant) -> f64, maximize: bool) -> (f64, f64) {
+    fn extremum(
+        &self,
+        probes: &[Instant],
+        g: impl Fn(&Instant) -> f64,
+        maximize: bool,
+    ) -> (f64, f64) {
         let sign = if maximize { -1.0 } else { 1.0 };
-        let h = |t: f64| sign * g(&self.instant(t));
-        let values: Vec<f64> = probes.iter().map(|t| h(*t)).collect();
-        let (k, _) = values
+        let (k, best) = probes
             .iter()
+            .map(|i| sign * g(i))
             .enumerate()
-            .min_by(|a, b| a.1.total_cmp(b.1))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
             .expect("at least two probes");
-        let lo = probes[k.saturating_sub(1)];
-        let hi = probes[(k + 1).min(probes.len() - 1)];
-        let (t, v) = golden_section(&h, lo, hi, probes[k], values[k]);
+        if k == 0 || k + 1 == probes.len() {
+            // At an end of the DSP: the probe is the end point itself.
+            return (probes[k].t, sign * best);
+        }
+        let h = |t: f64| sign * g(&self.instant(t));
+        let (t, v) = golden_section(&h, probes[k - 1].t, probes[k + 1].t, probes[k].t, best);
         (t, sign * v)
     }
 
     /// The times in `(0, t_f)` where `g` changes sign, located to a few ulps.
-    fn zeros(&self, probes: &[f64], g: impl Fn(f64) -> f64) -> Vec<f64> {
+    fn zeros(&self, probes: &[Instant], power: impl Fn(&Instant) -> f64) -> Vec<f64> {
+        let g = |t: f64| power(&self.instant(t));
         let mut zeros = Vec::new();
-        let mut previous = (probes[0], g(probes[0]));
-        for &t in &probes[1..] {
-            let v = g(t);
+        let mut previous = (probes[0].t, power(&probes[0]));
+        for probe in &probes[1..] {
+            let (t, v) = (probe.t, power(probe));
             let (ta, va) = previous;
             if va != 0.0 && v != 0.0 && va.signum() != v.signum() {
                 let tol = 4.0 * f64::EPSILON * t;
@@ -386,8 +416,8 @@ impl Reader<'_> {
     /// the integral itself is a component of the integrated state.
     fn split(
         &self,
-        probes: &[f64],
-        power: impl Fn(f64) -> f64,
+        probes: &[Instant],
+        power: impl Fn(&Instant) -> f64,
         integral: impl Fn(&State<FULL>) -> f64,
         end: &State<FULL>,
     ) -> WorkSplit {
@@ -411,26 +441,13 @@ impl Reader<'_> {
         split
     }
 
-    fn work(&self, probes: &[f64], end: &State<FULL>) -> Work {
+    fn work(&self, probes: &[Instant], end: &State<FULL>) -> Work {
         use component::{WORK_FRONT, WORK_REAR};
-        let rear = self.split(
-            probes,
-            |t| self.instant(t).power_rear,
-            |y| y[WORK_REAR],
-            end,
-        );
-        let front = self.split(
-            probes,
-            |t| self.instant(t).power_front,
-            |y| y[WORK_FRONT],
-            end,
-        );
+        let rear = self.split(probes, |i| i.power_rear, |y| y[WORK_REAR], end);
+        let front = self.split(probes, |i| i.power_front, |y| y[WORK_FRONT], end);
         let combined_limbs = self.split(
             probes,
-            |t| {
-                let i = self.instant(t);
-                i.power_rear + i.power_front
-            },
+            |i| i.power_rear + i.power_front,
             |y| y[WORK_REAR] + y[WORK_FRONT],
             end,
         );
@@ -446,7 +463,7 @@ impl Reader<'_> {
         }
     }
 
-    fn constraints(&self, probes: &[f64]) -> Constraints {
+    fn constraints(&self, probes: &[Instant]) -> Constraints {
         let p = &self.model.params;
         let (time, min_normal) = self.extremum(probes, |i| i.normal_rear, false);
         let margin = min_normal - p.min_normal_force;
@@ -559,8 +576,11 @@ fn golden_section(h: &impl Fn(f64) -> f64, lo: f64, hi: f64, t: f64, v: f64) -> 
     let mut c = b - INV_PHI * (b - a);
     let mut d = a + INV_PHI * (b - a);
     let (mut fc, mut fd) = (h(c), h(d));
-    for _ in 0..80 {
-        if (b - a).abs() <= 4.0 * f64::EPSILON * b.abs().max(1e-300) {
+    // Near an extremum the value's error is second order in the time's: 1e-9 of the bracket
+    // in time is far below the values' own accuracy.
+    let tolerance = 1e-9 * (hi - lo).abs();
+    for _ in 0..60 {
+        if (b - a).abs() <= tolerance {
             break;
         }
         if fc < fd {
