@@ -1,0 +1,322 @@
+//! The real `double-support` binary: `solve` on standard input and `--input FILE`, and every class
+//! of bad input answered by its field-named problem JSON on standard error and a non-zero exit.
+
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+use serde_json::Value;
+
+const BIN: &str = env!("CARGO_BIN_EXE_double-support");
+
+fn run(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    child
+        .stdin
+        .take()
+        .expect("piped")
+        .write_all(stdin.as_bytes())
+        .expect("the request is written");
+    child.wait_with_output().expect("the binary finishes")
+}
+
+fn solve(body: &str) -> Output {
+    run(&["solve"], body)
+}
+
+fn json(bytes: &[u8]) -> Value {
+    serde_json::from_slice(bytes)
+        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(bytes)))
+}
+
+/// The problem document of a failed run, after checking that it failed cleanly.
+fn problem(body: &str) -> Value {
+    let out = solve(body);
+    assert!(!out.status.success(), "{body} was accepted");
+    assert!(out.stdout.is_empty(), "{body} printed to stdout");
+    let p = json(&out.stderr);
+    for key in ["type", "title", "status", "detail"] {
+        assert!(p.get(key).is_some(), "{body}: no {key} in {p}");
+    }
+    assert!(
+        p["type"]
+            .as_str()
+            .unwrap()
+            .starts_with("urn:double-support:problem:")
+    );
+    p
+}
+
+/// Asserts that `body` is rejected as invalid input (422) with an error naming `field`, whose
+/// message contains `needle`.
+fn rejects(body: &str, field: &str, needle: &str) {
+    let p = problem(body);
+    assert_eq!(p["status"], 422, "{body}: {p}");
+    assert_eq!(p["type"], "urn:double-support:problem:invalid-input", "{p}");
+    let errors = p["errors"].as_array().expect("an errors list");
+    let named: Vec<_> = errors
+        .iter()
+        .filter(|e| e["field"] == field)
+        .map(|e| e["message"].as_str().unwrap().to_string())
+        .collect();
+    assert!(!named.is_empty(), "{body}: no error for {field} in {p}");
+    assert!(
+        named.iter().any(|m| m.contains(needle)),
+        "{body}: {field}'s message {named:?} lacks {needle:?}"
+    );
+    assert!(p["detail"].as_str().unwrap().contains(field), "{p}");
+}
+
+#[test]
+fn an_empty_request_is_the_papers_case() {
+    let out = solve("{}");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = json(&out.stdout);
+    let duration = r["duration"].as_f64().unwrap();
+    assert!((duration - 0.118_163_75).abs() < 1e-8, "{duration}");
+    assert!(format!("{duration}").starts_with("0.11816375"));
+    assert_eq!(r["trajectory"]["t"].as_array().unwrap().len(), 201);
+    assert_eq!(r["meta"]["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(r["meta"]["request_hash"].as_str().unwrap().len(), 64);
+    let work = &r["summary"]["work"];
+    assert!((work["rear"]["positive"].as_f64().unwrap() - 20.47).abs() < 5e-3);
+    assert_eq!(r["constraints"]["feasible"], true);
+}
+
+#[test]
+fn an_empty_body_is_the_papers_case_too() {
+    let empty = solve("");
+    let braces = solve("{}");
+    assert!(empty.status.success());
+    assert_eq!(empty.stdout, braces.stdout);
+}
+
+#[test]
+fn a_request_can_be_read_from_a_file() {
+    let dir = std::env::temp_dir().join(format!("double-support-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("request.json");
+    std::fs::write(
+        &path,
+        r#"{"params": {"foot_separation": 1.0}, "samples": 5}"#,
+    )
+    .unwrap();
+    let out = run(&["solve", "--input", path.to_str().unwrap()], "");
+    let from_stdin = solve(r#"{"params": {"foot_separation": 1.0}, "samples": 5}"#);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r = json(&out.stdout);
+    assert_eq!(r["trajectory"]["t"].as_array().unwrap().len(), 5);
+    // A longer step takes longer than the paper's.
+    assert!(r["duration"].as_f64().unwrap() > 0.12);
+    assert_eq!(out.stdout, from_stdin.stdout);
+}
+
+#[test]
+fn a_missing_input_file_is_an_error_not_a_solve() {
+    let out = run(
+        &["solve", "--input", "/nonexistent/double-support.json"],
+        "{}",
+    );
+    assert!(!out.status.success());
+    assert!(out.stdout.is_empty());
+    assert!(!out.stderr.is_empty());
+}
+
+#[test]
+fn the_same_input_gives_byte_identical_output() {
+    let body = r#"{"params": {"speed_start": 1.3, "theta_dot_rear_start": null}, "samples": 17}"#;
+    let first = solve(body);
+    let second = solve(body);
+    assert!(first.status.success());
+    assert_eq!(first.stdout, second.stdout);
+    assert_eq!(solve("{}").stdout, solve("{}").stdout);
+}
+
+#[test]
+fn malformed_json_is_a_400() {
+    for body in ["{", "{\"params\": }", "not json", "{} trailing"] {
+        let p = problem(body);
+        assert_eq!(p["status"], 400, "{body}: {p}");
+        assert_eq!(p["type"], "urn:double-support:problem:malformed-json");
+        assert!(p.get("errors").is_none());
+    }
+}
+
+#[test]
+fn a_wrong_type_names_its_field() {
+    rejects(
+        r#"{"params": {"mass": "x"}}"#,
+        "params.mass",
+        "invalid type",
+    );
+    rejects(r#"{"samples": "many"}"#, "samples", "invalid type");
+    rejects(
+        r#"{"numerics": {"rtol": true}}"#,
+        "numerics.rtol",
+        "invalid type",
+    );
+}
+
+#[test]
+fn an_unknown_field_names_itself() {
+    rejects(
+        r#"{"params": {"masss": 70}}"#,
+        "params.masss",
+        "unknown field",
+    );
+    rejects(r#"{"bogus": 1}"#, "bogus", "unknown field");
+    rejects(
+        r#"{"numerics": {"tol": 1}}"#,
+        "numerics.tol",
+        "unknown field",
+    );
+}
+
+#[test]
+fn out_of_range_values_name_their_field_range_and_value() {
+    rejects(
+        r#"{"params": {"mass": -1}}"#,
+        "params.mass",
+        "must be > 0 kg and <= 100000 kg, got -1",
+    );
+    rejects(r#"{"params": {"gravity": 0}}"#, "params.gravity", "got 0");
+    rejects(
+        r#"{"params": {"hip_height": 0}}"#,
+        "params.hip_height",
+        "got 0",
+    );
+    rejects(
+        r#"{"params": {"friction_coefficient": -0.5}}"#,
+        "params.friction_coefficient",
+        "got -0.5",
+    );
+}
+
+#[test]
+fn a_leg_angle_at_a_right_angle_is_rejected() {
+    rejects(
+        r#"{"params": {"theta_rear_start": 1.5707963267948966}}"#,
+        "params.theta_rear_start",
+        "pi/2",
+    );
+    rejects(
+        r#"{"params": {"theta_front_end": -1.5707963267948966}}"#,
+        "params.theta_front_end",
+        "pi/2",
+    );
+    rejects(
+        r#"{"params": {"theta_rear_start": 2.0}}"#,
+        "params.theta_rear_start",
+        "got 2",
+    );
+}
+
+#[test]
+fn a_number_too_large_for_a_double_is_refused() {
+    // JSON has no NaN or infinity; the nearest a client can send is a literal that overflows.
+    let p = problem(r#"{"params": {"mass": 1e999}}"#);
+    assert!(p["status"] == 400 || p["status"] == 422, "{p}");
+}
+
+#[test]
+fn every_problem_of_one_request_is_reported_at_once() {
+    let p =
+        problem(r#"{"params": {"mass": -1, "gravity": 0}, "numerics": {"rtol": 0}, "samples": 1}"#);
+    let fields: Vec<_> = p["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["field"].as_str().unwrap().to_string())
+        .collect();
+    for f in ["params.mass", "params.gravity", "numerics.rtol", "samples"] {
+        assert!(fields.iter().any(|g| g == f), "{f} missing from {fields:?}");
+    }
+}
+
+#[test]
+fn a_speed_and_an_angular_rate_together_are_refused() {
+    rejects(
+        r#"{"params": {"speed_start": 1.2, "theta_dot_rear_start": -1.0854}}"#,
+        "params.speed_start",
+        "not both",
+    );
+}
+
+#[test]
+fn a_front_force_end_string_other_than_constant_height_is_refused() {
+    rejects(
+        r#"{"params": {"front_force_end": "constant"}}"#,
+        "params.front_force_end",
+        "constant_height",
+    );
+    rejects(
+        r#"{"params": {"front_force_end": -3}}"#,
+        "params.front_force_end",
+        "got -3",
+    );
+}
+
+#[test]
+fn the_constant_height_string_is_accepted() {
+    let out = solve(r#"{"params": {"front_force_end": "constant_height"}, "samples": 2}"#);
+    assert!(out.status.success());
+    let r = json(&out.stdout);
+    assert!(r["summary"]["force_rear_end"].as_f64().unwrap().abs() < 1e-6);
+    assert!((r["summary"]["force_front_end"].as_f64().unwrap() - 736.0236).abs() < 1e-4);
+}
+
+#[test]
+fn bad_numerics_are_refused() {
+    rejects(r#"{"numerics": {"rtol": 0}}"#, "numerics.rtol", "got 0");
+    rejects(
+        r#"{"numerics": {"duration_min": 2, "duration_max": 1}}"#,
+        "numerics.duration_max",
+        "greater than duration_min",
+    );
+    rejects(
+        r#"{"numerics": {"duration_min": 1, "duration_max": 1}}"#,
+        "numerics.duration_max",
+        "greater than duration_min",
+    );
+}
+
+#[test]
+fn a_sample_count_out_of_range_is_refused() {
+    rejects(r#"{"samples": 1}"#, "samples", "got 1");
+    rejects(r#"{"samples": 100000}"#, "samples", "got 100000");
+}
+
+#[test]
+fn an_unknown_periodic_parameter_is_refused() {
+    rejects(
+        r#"{"periodic": {"solve_for": "nope"}}"#,
+        "periodic.solve_for",
+        "nope",
+    );
+}
+
+#[test]
+fn a_step_too_short_for_the_leg_angles_has_no_dsp_and_says_why() {
+    let p = problem(r#"{"params": {"foot_separation": 0.6}}"#);
+    assert_eq!(p["status"], 422, "{p}");
+    assert_eq!(p["type"], "urn:double-support:problem:no-dsp");
+    let detail = p["detail"].as_str().unwrap();
+    assert!(
+        detail.contains("foot_separation 0.6 m is below the 0.6498 m"),
+        "{detail}"
+    );
+}
