@@ -22,9 +22,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| solve(black_box(&params), black_box(&numerics), options).expect("a DSP"))
     });
 
-    let duration = solve(&params, &numerics, options)
-        .expect("a DSP")
-        .duration;
+    let duration = solve(&params, &numerics, options).expect("a DSP").duration;
     let model = Model::new(params);
     c.bench_function("integrate/paper", |b| {
         b.iter(|| full_trial(black_box(&model), black_box(&numerics), black_box(duration)))
