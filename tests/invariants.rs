@@ -151,6 +151,24 @@ proptest! {
     }
 
     #[test]
+    fn the_reported_extremes_bound_every_sample(input in inputs()) {
+        let solved = solved(&input);
+        prop_assume!(solved.is_some());
+        let (p, s) = solved.unwrap();
+        let slack = 1e-9 * p.mass * p.gravity;
+        let sum = s.summary;
+        let unilateral = s.constraints.unilateral;
+        for i in &s.trajectory {
+            prop_assert!(i.force_rear >= sum.force_rear_min - slack, "F_R {} at {}", i.force_rear, i.t);
+            prop_assert!(i.force_rear <= sum.force_rear_max + slack, "F_R {} at {}", i.force_rear, i.t);
+            prop_assert!(i.normal_rear >= unilateral.min_normal_force - slack,
+                "normal {} at {} below the reported {}", i.normal_rear, i.t, unilateral.min_normal_force);
+        }
+        prop_assert!(unilateral.time >= 0.0 && unilateral.time <= s.duration);
+        prop_assert_eq!(unilateral.ok, unilateral.min_normal_force >= p.min_normal_force);
+    }
+
+    #[test]
     fn combined_limbs_work_is_never_larger_than_the_individual_limbs(input in inputs()) {
         let solved = solved(&input);
         prop_assume!(solved.is_some());
