@@ -3,7 +3,7 @@
 //! `--input FILE`, prints the response JSON on standard output, or the problem JSON on standard
 //! error with a non-zero exit.
 
-use std::io::Read;
+use std::io::{Read, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -70,11 +70,13 @@ impl Io {
             Ok(response) => (self.render(&response), true),
             Err(error) => (self.render(&error.problem()), false),
         };
+        // A reader that stops early (`| head`) closes the pipe: that is not our failure to
+        // report, so write errors are ignored rather than panicking as println! would.
         if ok {
-            println!("{text}");
+            let _ = writeln!(std::io::stdout().lock(), "{text}");
             ExitCode::SUCCESS
         } else {
-            eprintln!("{text}");
+            let _ = writeln!(std::io::stderr().lock(), "{text}");
             ExitCode::FAILURE
         }
     }

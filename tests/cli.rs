@@ -232,8 +232,61 @@ fn a_leg_angle_at_a_right_angle_is_rejected() {
 #[test]
 fn a_number_too_large_for_a_double_is_refused() {
     // JSON has no NaN or infinity; the nearest a client can send is a literal that overflows.
-    let p = problem(r#"{"params": {"mass": 1e999}}"#);
-    assert!(p["status"] == 400 || p["status"] == 422, "{p}");
+    rejects(
+        r#"{"params": {"mass": 1e999}}"#,
+        "params.mass",
+        "must be a finite number",
+    );
+}
+
+#[test]
+fn arrays_are_not_objects() {
+    // serde would read a struct from an array of its fields in order; the contract has objects.
+    rejects("[{}, {}, 5, 0, null]", "body", "invalid type: array");
+    rejects(r#"{"params": [10, 1, 70]}"#, "params", "expected an object");
+    rejects(
+        r#"{"numerics": {"rtol": [1e-10]}}"#,
+        "numerics.rtol",
+        "invalid type",
+    );
+}
+
+#[test]
+fn messages_speak_of_numbers_and_objects_not_rust_types() {
+    for body in [
+        r#"{"params": {"mass": "x"}}"#,
+        r#"{"samples": "many"}"#,
+        r#"{"params": "x"}"#,
+        r#"{"params": [10, 1]}"#,
+    ] {
+        let p = problem(body);
+        let text = p.to_string();
+        for rust in ["f64", "usize", "u64", "struct ", "Dto", "SolveRequest"] {
+            assert!(!text.contains(rust), "{body}: {rust:?} leaks in {text}");
+        }
+    }
+}
+
+#[test]
+fn a_reader_that_stops_early_gets_no_panic() {
+    let mut child = Command::new(BIN)
+        .args(["solve"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary starts");
+    child
+        .stdin
+        .take()
+        .expect("piped")
+        .write_all(br#"{"samples": 10001}"#)
+        .expect("written");
+    // Close our end of its standard output before it writes.
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("the binary finishes");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
 #[test]

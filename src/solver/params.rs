@@ -164,7 +164,11 @@ pub(crate) fn number(v: f64) -> String {
     if v == -FRAC_PI_2 {
         return "-1.5707963267948966 (-pi/2)".into();
     }
-    format!("{v}")
+    if v != 0.0 && (v.abs() < 1e-4 || v.abs() >= 1e15) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// The allowed ranges, by input. Public through [`range_of`] so that callers (the HTTP spec,
@@ -699,6 +703,16 @@ mod tests {
             "{}",
             p.front_force_end
         );
+    }
+
+    #[test]
+    fn small_bounds_are_written_with_an_exponent() {
+        let e = Numerics::parse(&NumericsInput {
+            rtol: 0.0,
+            ..NumericsInput::default()
+        })
+        .unwrap_err();
+        assert_eq!(e.0[0].message, "must be >= 1e-13 and <= 0.001, got 0");
     }
 
     #[test]
