@@ -8,6 +8,8 @@
 //! inverted pendulum and `½ ẋ² − g x² / (2 y0)` is conserved. The integration runs in the hip
 //! coordinate `x = −y0 tan θ_R`, like the shooting (see `model.rs`).
 
+use rayon::prelude::*;
+
 use super::integrator::{Control, State, System, Tolerances, integrate, locate_crossing};
 use super::model::{Model, theta_rear_acceleration};
 use super::params::Numerics;
@@ -185,13 +187,20 @@ pub fn portrait(
     spec: &PortraitSpec,
     numerics: &Numerics,
 ) -> Result<Portrait, SolveError> {
-    let mut trajectories = Vec::with_capacity(spec.theta.steps * spec.theta_dot.steps);
-    for theta in spec.theta.values() {
-        for theta_dot in spec.theta_dot.values() {
+    // Trajectories in parallel, collected in grid order (`theta` outermost).
+    let starts: Vec<(f64, f64)> = spec
+        .theta
+        .values()
+        .into_iter()
+        .flat_map(|theta| spec.theta_dot.values().into_iter().map(move |w| (theta, w)))
+        .collect();
+    let trajectories = starts
+        .into_par_iter()
+        .map(|(theta, theta_dot)| {
             numerics.deadline.check()?;
-            trajectories.push(trajectory(model, spec, numerics, theta, theta_dot));
-        }
-    }
+            Ok(trajectory(model, spec, numerics, theta, theta_dot))
+        })
+        .collect::<Result<Vec<_>, SolveError>>()?;
     let (lo, hi) = (
         spec.theta.min.min(spec.theta.max),
         spec.theta.min.max(spec.theta.max),
