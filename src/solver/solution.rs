@@ -483,7 +483,7 @@ impl Reader<'_> {
             probes,
             |i| {
                 if i.normal_rear > 0.0 {
-                    i.theta_rear.tan().abs()
+                    (i.tangential_rear / i.normal_rear).abs()
                 } else {
                     f64::NEG_INFINITY
                 }
@@ -491,7 +491,18 @@ impl Reader<'_> {
             true,
         );
         let front = if p.front_force_end > 0.0 {
-            self.extremum(probes, |i| i.theta_front.tan().abs(), true)
+            // At touchdown the ratio is the limit |tan θ_Fi| (the force is still zero).
+            self.extremum(
+                probes,
+                |i| {
+                    if i.normal_front > 0.0 {
+                        (i.tangential_front / i.normal_front).abs()
+                    } else {
+                        i.theta_front.tan().abs()
+                    }
+                },
+                true,
+            )
         } else {
             (0.0, f64::NEG_INFINITY)
         };

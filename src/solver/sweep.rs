@@ -83,9 +83,18 @@ pub fn linspace(start: f64, stop: f64, steps: usize) -> Vec<f64> {
         1 => vec![start],
         n => (0..n)
             .map(|k| {
-                // Weighted ends, so that round values come out round (0.6..1.4 in 5 gives 0.8).
-                let m = (n - 1) as f64;
-                (start * (m - k as f64) + stop * k as f64) / m
+                // The ends exactly as given; the interior as weighted means of them.
+                if k == 0 {
+                    start
+                } else if k + 1 == n {
+                    stop
+                } else {
+                    // Rounded to 15 significant digits, far below any physical resolution, so
+                    // that a grid from 0.7 to 1.0 in 4 gives 0.8, not 0.7999999999999999.
+                    let m = (n - 1) as f64;
+                    let v = start + (stop - start) * (k as f64 / m);
+                    format!("{v:.14e}").parse().unwrap_or(v)
+                }
             })
             .collect(),
     }
@@ -196,7 +205,9 @@ mod tests {
     fn linspace_includes_both_ends() {
         let v = linspace(0.7, 1.4, 3);
         assert_eq!((v.len(), v[0], v[2]), (3, 0.7, 1.4));
-        assert!((v[1] - 1.05).abs() < 1e-15);
+        assert_eq!(v[1], 1.05);
+        assert_eq!(linspace(0.7, 1.0, 4), vec![0.7, 0.8, 0.9, 1.0]);
+        assert_eq!(linspace(0.6, 1.4, 5), vec![0.6, 0.8, 1.0, 1.2, 1.4]);
         assert_eq!(linspace(2.0, 2.0, 1), vec![2.0]);
     }
 }
