@@ -397,11 +397,6 @@ pub enum SolveError {
     DeadlineExceeded,
 }
 
-#[allow(non_snake_case)]
-fn NoDsp(reason: String) -> SolveError {
-    SolveError::NoDsp(reason)
-}
-
 /// The scan's trial durations: `count` points spaced geometrically from `min` to `max`.
 pub fn scan_durations(numerics: &Numerics) -> impl Iterator<Item = f64> {
     let (lo, hi, n) = (
@@ -424,7 +419,7 @@ pub fn shoot(model: &Model, numerics: &Numerics) -> Result<Shooting, SolveError>
     let p = &model.params;
     let min_separation = p.min_foot_separation();
     if p.foot_separation <= min_separation {
-        return Err(NoDsp(format!(
+        return Err(SolveError::NoDsp(format!(
             "no DSP: foot_separation {} m is below the {:.4} m that these leg angles need \
              (theta_rear_start {} rad, theta_front_end {} rad, hip_height {} m): the hip must move \
              forward, so use foot_separation > hip_height (tan theta_front_end - tan theta_rear_start)",
@@ -459,7 +454,7 @@ pub fn shoot(model: &Model, numerics: &Numerics) -> Result<Shooting, SolveError>
     roots.dedup_by(|a, b| (*a - *b).abs() <= 1e-9 * b.abs());
 
     let Some((solution, iterations)) = best else {
-        return Err(NoDsp(explain_no_root(model, numerics, &scan)));
+        return Err(SolveError::NoDsp(explain_no_root(model, numerics, &scan)));
     };
     let x_end = solution.final_state[component::X];
     let residual = (-x_end / p.hip_height).atan() - p.theta_rear_end();
