@@ -254,7 +254,7 @@ where
         }
         if error > 1.0 {
             stats.rejected += 1;
-            let factor = (SAFETY * error.powf(-1.0 / 8.0)).max(MIN_FACTOR);
+            let factor = (SAFETY * inverse_eighth_root(error)).max(MIN_FACTOR);
             h = h_try * factor;
             rejected_last = true;
             continue;
@@ -295,7 +295,7 @@ where
         let mut factor = if error == 0.0 {
             MAX_FACTOR
         } else {
-            (SAFETY * error.powf(-1.0 / 8.0)).clamp(MIN_FACTOR, MAX_FACTOR)
+            (SAFETY * inverse_eighth_root(error)).clamp(MIN_FACTOR, MAX_FACTOR)
         };
         if rejected_last {
             factor = factor.min(1.0);
@@ -336,6 +336,12 @@ fn rk_step<S: System<N>, const N: usize>(
     let y_new = y + increment * h;
     stages[12] = system.rhs(t_new, &y_new);
     y_new
+}
+
+/// `e^(−1/8)` by three square roots: exact to rounding, and several times cheaper than `powf`
+/// in the step-size controller, which runs once per step.
+fn inverse_eighth_root(e: f64) -> f64 {
+    1.0 / e.sqrt().sqrt().sqrt()
 }
 
 fn all_finite<const N: usize>(y: &State<N>) -> bool {

@@ -25,6 +25,10 @@ pub struct Model {
     pub hip_velocity_start: f64,
     /// `x_f = −y0 tan θ_Rf = L − y0 tan θ_Ff`, where the DSP must end, m.
     pub hip_end: f64,
+    /// `|x|` at which a shooting trial's rear leg counts as lying flat, m: `y0 tan` of half-way
+    /// from the wider of `|θ_Ri|`, `|θ_Rf|` to π/2, so the target is always reachable and a trial
+    /// stops well before the leg's length runs off to infinity.
+    pub hip_flat: f64,
 }
 
 impl Model {
@@ -37,6 +41,13 @@ impl Model {
             hip_start: -y0 * params.theta_rear_start.tan(),
             hip_velocity_start: -y0 * params.theta_dot_rear_start / (c * c),
             hip_end: params.foot_separation - y0 * params.theta_front_end.tan(),
+            hip_flat: {
+                let widest = params
+                    .theta_rear_start
+                    .abs()
+                    .max(params.theta_rear_end().abs());
+                y0 * (0.5 * (std::f64::consts::FRAC_PI_2 + widest)).tan()
+            },
         }
     }
 

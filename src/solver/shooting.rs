@@ -17,7 +17,7 @@
 //!    last one is the solution.
 //!
 //! A trial that turns the hip back (`θ̇_R` changes sign) or flattens the leg (`|θ_R|` reaches
-//! [`flat_angle`]) ends there; its miss is taken at that moment, which keeps ε continuous and of
+//! `Model::hip_flat`) ends there; its miss is taken at that moment, which keeps ε continuous and of
 //! the right sign, and a root at such a trial is not a DSP.
 
 use super::integrator::{
@@ -68,7 +68,7 @@ impl System<4> for Sensitive<'_> {
 /// derivative, `None` for a trial that turned back, lay flat or failed.
 fn newton_trial(model: &Model, tolerances: Tolerances, duration: f64) -> (f64, Option<f64>) {
     let system = Sensitive { model, duration };
-    let x_flat = model.params.hip_height * flat_angle(model).tan();
+    let x_flat = model.hip_flat;
     let start = State::<4>::new(model.hip_start, model.hip_velocity_start, 0.0, 0.0);
     let mut missed = false;
     let result = integrate(&system, 0.0, start, duration, tolerances, |step| {
@@ -201,15 +201,6 @@ pub enum TrialEnd {
     Failed(IntegrationError),
 }
 
-/// The angle at which a trial's leg counts as lying flat: half-way from the larger of the start
-/// and end angles to π/2, so the target is always reachable and the trial stops well before the
-/// leg's length runs off to infinity.
-pub fn flat_angle(model: &Model) -> f64 {
-    let p = &model.params;
-    let widest = p.theta_rear_start.abs().max(p.theta_rear_end().abs());
-    0.5 * (std::f64::consts::FRAC_PI_2 + widest)
-}
-
 /// The scan's view of one trial: the sign of ε and, if it crossed early, when.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanPoint {
@@ -309,7 +300,7 @@ pub(crate) fn full_start(model: &Model) -> State<FULL> {
 pub fn full_trial(model: &Model, numerics: &Numerics, duration: f64) -> FullTrial {
     use component::*;
     let system = FullMotion { model, duration };
-    let x_flat = model.params.hip_height * flat_angle(model).tan();
+    let x_flat = model.hip_flat;
     let tolerances = Tolerances {
         rtol: numerics.rtol,
         atol: numerics.atol,
