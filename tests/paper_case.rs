@@ -255,3 +255,53 @@ fn the_net_work_is_not_zero_but_exactly_the_change_of_kinetic_energy() {
     assert!(work.combined_limbs.positive <= work.total.positive);
     assert!(work.combined_limbs.negative >= work.total.negative);
 }
+
+#[test]
+fn the_papers_case_is_feasible_and_says_so_in_words() {
+    let s = paper_solution();
+    let c = &s.constraints;
+    assert!(c.feasible && c.unilateral.ok && c.friction.ok);
+    // The rear leg's least normal force is at the end: F_R(t_f) cos θ_Rf.
+    let p = paper_params();
+    let expected = s.summary.force_rear_end * p.theta_rear_end().cos();
+    assert!(relative(c.unilateral.min_normal_force, expected) < 1e-12);
+    // Friction needs μ ≥ tan 0.4435 = 0.4751, on both legs alike (a tie named for the rear).
+    assert!(relative(c.friction.max_ratio, (-p.theta_rear_end()).tan()) < 1e-10);
+    assert!(
+        c.verdict.starts_with("feasible: the rear leg never pulls"),
+        "{}",
+        c.verdict
+    );
+    assert!(
+        c.verdict.contains("friction needs μ >= 0.4751 (rear leg)"),
+        "{}",
+        c.verdict
+    );
+}
+
+#[test]
+fn a_friction_coefficient_below_the_need_is_infeasible_and_says_why() {
+    let mut input = paper_input();
+    input.friction_coefficient = 0.3;
+    input.min_normal_force = 50.0;
+    let p = Params::parse(&input).unwrap();
+    let s = solve(
+        &p,
+        &Numerics::default(),
+        SolveOptions {
+            samples: 2,
+            epsilon_curve: 0,
+        },
+    )
+    .unwrap();
+    let c = &s.constraints;
+    assert!(!c.feasible && !c.friction.ok && !c.unilateral.ok);
+    assert!(c.unilateral.margin < 0.0 && c.friction.margin < 0.0);
+    assert!(c.verdict.starts_with("infeasible:"), "{}", c.verdict);
+    assert!(
+        c.verdict.contains("below the 50 N required"),
+        "{}",
+        c.verdict
+    );
+    assert!(c.verdict.contains("but μ = 0.3 given"), "{}", c.verdict);
+}

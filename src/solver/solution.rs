@@ -522,21 +522,30 @@ impl Reader<'_> {
             margin: p.friction_coefficient - ratio,
         };
         let feasible = unilateral.ok && friction.ok;
-        let contact = if unilateral.ok {
-            format!(
-                "the rear leg never pulls (its normal force stays >= {:.4} N, at least {:.4} N)",
-                p.min_normal_force, min_normal
-            )
-        } else {
-            format!(
-                "the rear leg's normal force falls to {:.4} N at t = {:.4} s, below the {:.4} N required",
-                min_normal, unilateral.time, p.min_normal_force
-            )
+        let leg_name = if leg == Leg::Rear { "rear" } else { "front" };
+        let contact = match (unilateral.ok, p.min_normal_force > 0.0) {
+            (true, false) => format!(
+                "the rear leg never pulls (least normal force {min_normal:.4} N at t = {:.4} s)",
+                unilateral.time
+            ),
+            (true, true) => format!(
+                "the rear leg keeps at least the {} N required (least normal force {min_normal:.4} \
+                 N at t = {:.4} s)",
+                p.min_normal_force, unilateral.time
+            ),
+            (false, false) => format!(
+                "the rear leg pulls (its normal force falls to {min_normal:.4} N at t = {:.4} s)",
+                unilateral.time
+            ),
+            (false, true) => format!(
+                "the rear leg's normal force falls to {min_normal:.4} N at t = {:.4} s, below the \
+                 {} N required",
+                unilateral.time, p.min_normal_force
+            ),
         };
         let slip = format!(
-            "friction needs mu >= {:.4} ({} leg), mu is {}",
-            ratio,
-            if leg == Leg::Rear { "rear" } else { "front" },
+            "friction needs μ >= {ratio:.4} ({leg_name} leg) {} μ = {} given",
+            if friction.ok { "and" } else { "but" },
             p.friction_coefficient
         );
         Constraints {
