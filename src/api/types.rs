@@ -63,39 +63,39 @@ impl<'de> Deserialize<'de> for FrontForceEndDto {
 #[serde(deny_unknown_fields)]
 pub struct ParamsDto {
     /// Gravity `g`, m/s² (> 0, <= 100). Default 10.
-    #[schema(example = 10.0)]
+    #[schema(example = 10.0, exclusive_minimum = 0.0, maximum = 100.0)]
     pub gravity: Option<f64>,
     /// Constant hip height `y0`, m (> 0, <= 10). Default 1.
-    #[schema(example = 1.0)]
+    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 10.0)]
     pub hip_height: Option<f64>,
     /// Point mass at the hip `m`, kg (> 0, <= 100000). Default 70.
-    #[schema(example = 70.0)]
+    #[schema(example = 70.0, exclusive_minimum = 0.0, maximum = 100000.0)]
     pub mass: Option<f64>,
     /// Step length `L` between the feet, m (> 0, <= 20). Default 0.8.
-    #[schema(example = 0.8)]
+    #[schema(example = 0.8, exclusive_minimum = 0.0, maximum = 20.0)]
     pub foot_separation: Option<f64>,
     /// Rear-leg angle at the start `θ_Ri`, rad (strictly between -π/2 and π/2). Default -π/10.
-    #[schema(example = -0.3141592653589793)]
+    #[schema(example = -0.3141592653589793, exclusive_minimum = -1.5707963267948966, exclusive_maximum = 1.5707963267948966)]
     pub theta_rear_start: Option<f64>,
     /// Rear-leg angular velocity at the start `θ̇_Ri`, rad/s (>= -50, < 0: the hip moves
     /// forward). Default -1.0854 unless `speed_start` is given; giving both is an error.
-    #[schema(example = -1.0854)]
+    #[schema(example = -1.0854, minimum = -50.0, exclusive_maximum = 0.0)]
     pub theta_dot_rear_start: Option<f64>,
     /// Hip speed at the start `V_i`, m/s (> 0, <= 50): the alternative to
     /// `theta_dot_rear_start`.
-    #[schema(example = 1.2)]
+    #[schema(example = 1.2, exclusive_minimum = 0.0, maximum = 50.0)]
     pub speed_start: Option<f64>,
     /// Front-leg angle at the end `θ_Ff`, rad (strictly between -π/2 and π/2). Default π/10.
-    #[schema(example = 0.3141592653589793)]
+    #[schema(example = 0.3141592653589793, exclusive_minimum = -1.5707963267948966, exclusive_maximum = 1.5707963267948966)]
     pub theta_front_end: Option<f64>,
     /// Front-leg force at the end `F_iSSP`: N (>= 0, <= 1e7) or `"constant_height"`.
     /// Default 720.4126.
     pub front_force_end: Option<FrontForceEndDto>,
     /// Least normal force the rear leg must keep `F_n^min`, N (>= 0, <= 1e7). Default 0.
-    #[schema(example = 0.0)]
+    #[schema(example = 0.0, minimum = 0.0, maximum = 10000000.0)]
     pub min_normal_force: Option<f64>,
     /// Foot–ground friction coefficient `μ` (>= 0, <= 100). Default 1.
-    #[schema(example = 1.0)]
+    #[schema(example = 1.0, minimum = 0.0, maximum = 100.0)]
     pub friction_coefficient: Option<f64>,
 }
 
@@ -104,21 +104,21 @@ pub struct ParamsDto {
 #[serde(deny_unknown_fields)]
 pub struct NumericsDto {
     /// Relative tolerance of the integrator (>= 1e-13, <= 1e-3). Default 1e-10.
-    #[schema(example = 1e-10)]
+    #[schema(example = 1e-10, minimum = 1e-13, maximum = 1e-3)]
     pub rtol: Option<f64>,
     /// Absolute tolerance (>= 1e-16, <= 1e-3), in the units of the integrated state
     /// (m, m/s, J). Default 1e-12.
-    #[schema(example = 1e-12)]
+    #[schema(example = 1e-12, minimum = 1e-16, maximum = 1e-3)]
     pub atol: Option<f64>,
     /// Lower end of the search for the DSP duration, s (> 0, < 60). Default 0.001.
-    #[schema(example = 0.001)]
+    #[schema(example = 0.001, exclusive_minimum = 0.0, exclusive_maximum = 60.0)]
     pub duration_min: Option<f64>,
     /// Upper end of the search, s (> duration_min, <= 60). Default 5.
-    #[schema(example = 5.0)]
+    #[schema(example = 5.0, exclusive_minimum = 0.0, maximum = 60.0)]
     pub duration_max: Option<f64>,
     /// Trial durations in the scan for sign changes of ε, geometrically spaced (4 to 2000).
     /// Default 24.
-    #[schema(example = 48)]
+    #[schema(example = 48, minimum = 4, maximum = 2000)]
     pub scan_points: Option<usize>,
 }
 
@@ -225,11 +225,11 @@ pub struct SolveRequest {
     pub numerics: NumericsDto,
     /// Points of the returned trajectory, evenly spaced over `[0, duration]` (2 to 10001).
     /// Default 201.
-    #[schema(example = 201)]
+    #[schema(example = 201, minimum = 2, maximum = 10001)]
     pub samples: Option<usize>,
     /// Points of the paper's ε(t_f) curve to return (0 to 1000), evenly spaced from
     /// `duration_min` to `min(duration_max, 2 duration)`. Default 0.
-    #[schema(example = 0)]
+    #[schema(example = 0, minimum = 0, maximum = 1000)]
     pub epsilon_curve: Option<usize>,
     /// Solve for the periodic DSP instead.
     pub periodic: Option<PeriodicRequest>,
@@ -779,8 +779,8 @@ pub struct AxisDto {
     /// Last value.
     #[schema(example = 1.4)]
     pub stop: Option<f64>,
-    /// Number of values (>= 1).
-    #[schema(example = 15)]
+    /// Number of values (1 to 10000).
+    #[schema(example = 15, minimum = 1, maximum = 10000)]
     pub steps: Option<usize>,
 }
 
@@ -800,6 +800,7 @@ pub struct SweepRequest {
     /// Return each point's trajectory too. Default false.
     pub include_trajectories: Option<bool>,
     /// Points per trajectory, when included (2 to 10001). Default 201.
+    #[schema(minimum = 2, maximum = 10001)]
     pub samples: Option<usize>,
 }
 
@@ -871,6 +872,7 @@ pub struct GridDto {
     /// Last value.
     pub max: f64,
     /// Number of values (1 to 64).
+    #[schema(minimum = 1, maximum = 64)]
     pub steps: usize,
 }
 
@@ -899,17 +901,22 @@ pub struct PhasePlaneRequest {
     /// Start rates `θ̇_R(0)`, rad/s (|θ̇| <= 50). Default -3 to 0.5 in 8 steps.
     pub theta_dot: Option<GridDto>,
     /// Integration time per trajectory, s (> 0, <= 30). Default 1.
+    #[schema(exclusive_minimum = 0.0, maximum = 30.0)]
     pub horizon: Option<f64>,
     /// `ramp` (default) or `none`.
     pub forcing: Option<ForcingDto>,
     /// `|θ_R|` at which a trajectory falls, rad (> 0, < π/2). Default 1.4.
+    #[schema(exclusive_minimum = 0.0, exclusive_maximum = 1.5707963267948966)]
     pub fall_angle: Option<f64>,
     /// Points per trajectory (2 to 2001). Default 101.
+    #[schema(minimum = 2, maximum = 2001)]
     pub samples: Option<usize>,
     /// Arrows of the vector field per side (1 to 64). Default 15.
+    #[schema(minimum = 1, maximum = 64)]
     pub field_steps: Option<usize>,
     /// Time at which the field and nullclines are drawn, s (>= 0, <= horizon). Default 0 for
     /// `none`, `t_f / 2` for `ramp`.
+    #[schema(minimum = 0.0)]
     pub field_time: Option<f64>,
 }
 

@@ -1,0 +1,22 @@
+//! Request decoding and validation of all three endpoints on arbitrary bytes: every body is
+//! either prepared or rejected with a 400/422 problem, never a panic.
+#![no_main]
+
+use double_support::api::service::{prepare_phase_plane, prepare_solve, prepare_sweep};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|body: &[u8]| {
+    for result in [
+        prepare_solve(body).map(|_| ()),
+        prepare_sweep(body).map(|_| ()),
+        prepare_phase_plane(body).map(|_| ()),
+    ] {
+        if let Err(error) = result {
+            let status = error.problem().status;
+            assert!(
+                status == 400 || status == 422,
+                "a body is rejected with {status}: {error:?}"
+            );
+        }
+    }
+});
