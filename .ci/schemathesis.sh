@@ -30,7 +30,7 @@ done
 echo "== schemathesis $(python3 -c 'import schemathesis; print(schemathesis.__version__)') against http://$address (seed $SEED, $EXAMPLES examples per operation)"
 
 status=0
-schemathesis run "http://$address/openapi.json" \
+schemathesis --config-file .ci/schemathesis.toml run "http://$address/openapi.json" \
   --checks all \
   --seed "$SEED" \
   --max-examples "$EXAMPLES" \

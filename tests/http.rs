@@ -444,14 +444,25 @@ impl Endpoint for Panicking {
 
 #[tokio::test]
 async fn a_panic_in_the_solver_is_a_500_problem_without_internal_detail() {
-    let state = AppState::new(ServiceConfig::default());
+    let state = AppState::new(ServiceConfig {
+        concurrency: 1,
+        ..ServiceConfig::default()
+    });
     let app = Router::new()
         .route("/panic", post(answer::<Panicking>))
-        .with_state(state);
-    let answer = send(&app, post_json("/panic", "{}")).await;
-    assert_problem(&answer, 500, "internal");
-    let text = String::from_utf8(answer.body.to_vec()).unwrap();
-    assert!(!text.contains("secret"), "{text}");
+        .with_state(state.clone())
+        .merge(router(state.clone()));
+    for _ in 0..3 {
+        let answer = send(&app, post_json("/panic", "{}")).await;
+        assert_problem(&answer, 500, "internal");
+        let text = String::from_utf8(answer.body.to_vec()).unwrap();
+        assert!(!text.contains("secret"), "{text}");
+    }
+    // The panicking task gave its one permit back: the service still computes.
+    assert_eq!(state.permits().available_permits(), 1);
+    let answer = send(&app, post_json("/solve", r#"{"samples": 3}"#)).await;
+    assert_eq!(answer.status, StatusCode::OK);
+    assert_eq!(send(&app, get("/healthz")).await.status, StatusCode::OK);
 }
 
 #[tokio::test]
