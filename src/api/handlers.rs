@@ -354,13 +354,12 @@ pub struct HealthDto {
     path = "/solve",
     tag = "solver",
     request_body(
-        content = SolveRequest,
+        content = Option<SolveRequest>,
         content_type = "application/json",
-        description = "Every field optional; `{}` is the paper's case. SI units throughout.",
+        description = "Every field optional; `{}` (or no body) is the paper's case. SI units throughout. `Accept: text/csv` asks for the trajectory as CSV.",
         example = json!({"params": {"foot_separation": 0.8, "speed_start": 1.2}, "samples": 5})
     ),
     params(
-        ("accept" = Option<String>, Header, description = "`application/json` (default) or `text/csv` for the trajectory as CSV"),
         ("if-none-match" = Option<String>, Header, description = "An ETag from an earlier answer: 304 if it is this request's")
     ),
     responses(
@@ -410,13 +409,12 @@ pub async fn solve(
     path = "/sweep",
     tag = "solver",
     request_body(
-        content = SweepRequest,
+        content = Option<SweepRequest>,
         content_type = "application/json",
-        description = "`base` (the parameters, SI units) and one or two `vary` axes, each a value list or `start`/`stop`/`steps`; two axes make a grid, the first outermost.",
+        description = "`base` (the parameters, SI units) and one or two `vary` axes, each a value list or `start`/`stop`/`steps`; two axes make a grid, the first outermost. No body is `{}`; `Accept: text/csv` asks for the points as CSV.",
         example = json!({"base": {}, "vary": [{"parameter": "foot_separation", "start": 0.7, "stop": 1.4, "steps": 15}]})
     ),
     params(
-        ("accept" = Option<String>, Header, description = "`application/json` (default) or `text/csv` for the points as CSV"),
         ("if-none-match" = Option<String>, Header, description = "An ETag from an earlier answer: 304 if it is this request's")
     ),
     responses(
@@ -469,7 +467,7 @@ pub async fn sweep(
     path = "/phase-plane",
     tag = "solver",
     request_body(
-        content = PhasePlaneRequest,
+        content = Option<PhasePlaneRequest>,
         content_type = "application/json",
         description = "`base` (the parameters, SI units), `theta` (rad) and `theta_dot` (rad/s) grids of start states, `horizon` (s), `forcing` (`ramp` or `none`), `fall_angle` (rad).",
         example = json!({"base": {}, "theta": {"min": -0.4, "max": -0.2, "steps": 3}, "theta_dot": {"min": -1.5, "max": -0.5, "steps": 3}, "horizon": 1.0, "forcing": "ramp"})
