@@ -7,9 +7,7 @@
 use std::path::Path;
 use std::time::Duration;
 
-use double_support::api::service::{
-    Prepared, prepare_phase_plane, prepare_solve, prepare_sweep,
-};
+use double_support::api::service::{Prepared, prepare_phase_plane, prepare_solve, prepare_sweep};
 use double_support::solver::Deadline;
 use serde_json::Value;
 
@@ -73,5 +71,8 @@ fn every_corpus_body_is_prepared_or_rejected_and_every_prepared_one_runs_cleanly
         ran += statuses.iter().filter(|s| **s != 400).count();
         ok += statuses.iter().filter(|s| **s == 200).count();
     }
-    assert!(ok > 0, "no corpus body ran to a 200 ({ran} validated or ran)");
+    assert!(
+        ok > 0,
+        "no corpus body ran to a 200 ({ran} validated or ran)"
+    );
 }

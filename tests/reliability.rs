@@ -188,7 +188,10 @@ fn a_runaway_sweep_is_stopped_by_the_deadline_and_the_service_stays_responsive()
     );
     let took = started.elapsed();
     assert_eq!(status, 503, "{body:.300}");
-    assert!(body.contains("urn:double-support:problem:deadline"), "{body}");
+    assert!(
+        body.contains("urn:double-support:problem:deadline"),
+        "{body}"
+    );
     // 2000 points take seconds of solver time; the 1 ms deadline must cut that short. The bound
     // is loose on purpose: it catches work that ignores the deadline, not a slow machine.
     assert!(took < Duration::from_secs(5), "the deadline took {took:?}");
@@ -226,7 +229,10 @@ fn load_request(i: usize) -> (&'static str, String) {
         3 => ("/solve", r#"{"params": {"mass": -1}, "samples": 1}"#.into()),
         4 => ("/phase-plane", r#"{"horizon": "#.into()),
         // Over the 1 MiB limit.
-        _ => ("/solve", format!(r#"{{"pad": "{}"}}"#, "x".repeat(1_100_000))),
+        _ => (
+            "/solve",
+            format!(r#"{{"pad": "{}"}}"#, "x".repeat(1_100_000)),
+        ),
     }
 }
 
@@ -331,7 +337,10 @@ fn a_mixed_hostile_load_gets_no_5xx_but_503_memory_stays_bounded_and_health_answ
     let rss_after = memory_kib(pid, "VmRSS");
     let peak = memory_kib(pid, "VmHWM");
     let cache_bytes = server.metric("double_support_cache_bytes");
-    assert!(cache_bytes <= cache as f64, "cache holds {cache_bytes} bytes");
+    assert!(
+        cache_bytes <= cache as f64,
+        "cache holds {cache_bytes} bytes"
+    );
     eprintln!(
         "mixed load: {} requests + {} slow + {probes} health probes (worst {worst:?}); \
          {served} bytes served; VmRSS {rss_before} -> {rss_after} KiB, VmHWM {peak} KiB",

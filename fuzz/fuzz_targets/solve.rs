@@ -138,10 +138,13 @@ fn body(input: &Input) -> (u8, Value) {
                     }
                 })
                 .collect();
-            (1, json!({
-                "base": params, "numerics": numerics, "vary": vary,
-                "include_trajectories": input.include_trajectories, "samples": samples,
-            }))
+            (
+                1,
+                json!({
+                    "base": params, "numerics": numerics, "vary": vary,
+                    "include_trajectories": input.include_trajectories, "samples": samples,
+                }),
+            )
         }
         _ => {
             let g = &input.grid;
