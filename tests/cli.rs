@@ -195,7 +195,7 @@ fn out_of_range_values_name_their_field_range_and_value() {
     rejects(
         r#"{"params": {"mass": -1}}"#,
         "params.mass",
-        "must be > 0 kg and <= 100000 kg, got -1",
+        "must be >= 0.001 kg and <= 100000 kg, got -1",
     );
     rejects(r#"{"params": {"gravity": 0}}"#, "params.gravity", "got 0");
     rejects(

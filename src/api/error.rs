@@ -13,7 +13,7 @@ pub struct FieldErrorDto {
     #[schema(example = "params.mass")]
     pub field: String,
     /// What is wrong, with the allowed range.
-    #[schema(example = "must be > 0 kg and <= 100000 kg, got -1")]
+    #[schema(example = "must be >= 0.001 kg and <= 100000 kg, got -1")]
     pub message: String,
 }
 

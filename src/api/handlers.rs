@@ -387,8 +387,8 @@ pub struct HealthDto {
         (status = 422, description = "Invalid input (`errors` names each field) or valid input without a DSP (`detail` says why)",
             body = Problem, content_type = "application/problem+json",
             example = json!({"type": "urn:double-support:problem:invalid-input", "title": "invalid input", "status": 422,
-                "detail": "params.mass: must be > 0 kg and <= 100000 kg, got -1",
-                "errors": [{"field": "params.mass", "message": "must be > 0 kg and <= 100000 kg, got -1"}]})),
+                "detail": "params.mass: must be >= 0.001 kg and <= 100000 kg, got -1",
+                "errors": [{"field": "params.mass", "message": "must be >= 0.001 kg and <= 100000 kg, got -1"}]})),
         (status = 500, description = "Internal error; nothing internal is sent", body = Problem, content_type = "application/problem+json"),
         (status = 503, description = "Busy (retry after `Retry-After` seconds) or past the deadline", body = Problem, content_type = "application/problem+json",
             headers(("retry-after" = u64, description = "Seconds to wait, when busy")))

@@ -62,28 +62,28 @@ impl<'de> Deserialize<'de> for FrontForceEndDto {
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ParamsDto {
-    /// Gravity `g`, m/s² (> 0, <= 100). Default 10.
-    #[schema(example = 10.0, exclusive_minimum = 0.0, maximum = 100.0)]
+    /// Gravity `g`, m/s² (>= 0.01, <= 100). Default 10.
+    #[schema(example = 10.0, minimum = 0.01, maximum = 100.0)]
     pub gravity: Option<f64>,
-    /// Constant hip height `y0`, m (> 0, <= 10). Default 1.
-    #[schema(example = 1.0, exclusive_minimum = 0.0, maximum = 10.0)]
+    /// Constant hip height `y0`, m (>= 0.01, <= 10). Default 1.
+    #[schema(example = 1.0, minimum = 0.01, maximum = 10.0)]
     pub hip_height: Option<f64>,
-    /// Point mass at the hip `m`, kg (> 0, <= 100000). Default 70.
-    #[schema(example = 70.0, exclusive_minimum = 0.0, maximum = 100000.0)]
+    /// Point mass at the hip `m`, kg (>= 0.001, <= 100000). Default 70.
+    #[schema(example = 70.0, minimum = 0.001, maximum = 100000.0)]
     pub mass: Option<f64>,
-    /// Step length `L` between the feet, m (> 0, <= 20). Default 0.8.
-    #[schema(example = 0.8, exclusive_minimum = 0.0, maximum = 20.0)]
+    /// Step length `L` between the feet, m (>= 0.001, <= 20). Default 0.8.
+    #[schema(example = 0.8, minimum = 0.001, maximum = 20.0)]
     pub foot_separation: Option<f64>,
     /// Rear-leg angle at the start `θ_Ri`, rad (strictly between -π/2 and π/2). Default -π/10.
     #[schema(example = -0.3141592653589793, exclusive_minimum = -1.5707963267948966, exclusive_maximum = 1.5707963267948966)]
     pub theta_rear_start: Option<f64>,
-    /// Rear-leg angular velocity at the start `θ̇_Ri`, rad/s (>= -50, < 0: the hip moves
-    /// forward). Default -1.0854 unless `speed_start` is given; giving both is an error.
-    #[schema(example = -1.0854, minimum = -50.0, exclusive_maximum = 0.0)]
+    /// Rear-leg angular velocity at the start `θ̇_Ri`, rad/s (>= -50, <= -1e-6: the hip
+    /// moves forward). Default -1.0854 unless `speed_start` is given; giving both is an error.
+    #[schema(example = -1.0854, minimum = -50.0, maximum = -1e-6)]
     pub theta_dot_rear_start: Option<f64>,
-    /// Hip speed at the start `V_i`, m/s (> 0, <= 50): the alternative to
+    /// Hip speed at the start `V_i`, m/s (>= 1e-6, <= 50): the alternative to
     /// `theta_dot_rear_start`.
-    #[schema(example = 1.2, exclusive_minimum = 0.0, maximum = 50.0)]
+    #[schema(example = 1.2, minimum = 1e-6, maximum = 50.0)]
     pub speed_start: Option<f64>,
     /// Front-leg angle at the end `θ_Ff`, rad (strictly between -π/2 and π/2). Default π/10.
     #[schema(example = 0.3141592653589793, exclusive_minimum = -1.5707963267948966, exclusive_maximum = 1.5707963267948966)]
@@ -110,15 +110,15 @@ pub struct NumericsDto {
     /// (m, m/s, J). Default 1e-12.
     #[schema(example = 1e-12, minimum = 1e-16, maximum = 1e-3)]
     pub atol: Option<f64>,
-    /// Lower end of the search for the DSP duration, s (> 0, < 60). Default 0.001.
-    #[schema(example = 0.001, exclusive_minimum = 0.0, exclusive_maximum = 60.0)]
+    /// Lower end of the search for the DSP duration, s (>= 1e-6, < 60). Default 0.001.
+    #[schema(example = 0.001, minimum = 1e-6, exclusive_maximum = 60.0)]
     pub duration_min: Option<f64>,
     /// Upper end of the search, s (> duration_min, <= 60). Default 5.
-    #[schema(example = 5.0, exclusive_minimum = 0.0, maximum = 60.0)]
+    #[schema(example = 5.0, minimum = 1e-6, maximum = 60.0)]
     pub duration_max: Option<f64>,
     /// Trial durations in the scan for sign changes of ε, geometrically spaced (4 to 2000).
     /// Default 24.
-    #[schema(example = 48, minimum = 4, maximum = 2000)]
+    #[schema(example = 24, minimum = 4, maximum = 2000)]
     pub scan_points: Option<usize>,
 }
 

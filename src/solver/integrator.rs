@@ -214,7 +214,15 @@ pub fn integrate<S, const N: usize>(
 where
     S: System<N>,
 {
-    debug_assert!(t_end > t0);
+    if !(t_end > t0) {
+        // Nothing to integrate (validated inputs never ask for this; a caller might).
+        return Ok(Finish {
+            t: t0,
+            y: y0,
+            stopped: false,
+            stats: Stats::default(),
+        });
+    }
     let Tolerances { rtol, atol } = tolerances;
     let mut stats = Stats::default();
     let mut stages = [State::<N>::zeros(); 16];

@@ -98,17 +98,22 @@ impl ValidationErrors {
 }
 
 /// An interval bound: the value and whether it is allowed itself.
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Bound {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// The value itself is excluded.
     Open(f64),
+    /// The value itself is allowed.
     Closed(f64),
 }
 
 /// The allowed range of one input, with its unit, for checks and messages.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Range {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Lower end.
     pub low: Bound,
+    /// Upper end.
     pub high: Bound,
+    /// The unit, for messages.
     pub unit: &'static str,
 }
 
@@ -117,7 +122,8 @@ impl Range {
         Self { low, high, unit }
     }
 
-    pub(crate) fn contains(&self, v: f64) -> bool {
+    /// Whether `v` is finite and inside.
+    pub fn contains(&self, v: f64) -> bool {
         let above = match self.low {
             Bound::Open(l) => v > l,
             Bound::Closed(l) => v >= l,
@@ -129,8 +135,8 @@ impl Range {
         v.is_finite() && above && below
     }
 
-    /// `must be > 0 kg and ≤ 100000 kg`, the phrase used in every message.
-    pub(crate) fn describe(&self) -> String {
+    /// `must be >= 0.001 kg and <= 100000 kg`, the phrase used in every message.
+    pub fn describe(&self) -> String {
         let unit = if self.unit.is_empty() {
             String::new()
         } else {
@@ -171,24 +177,25 @@ pub(crate) fn number(v: f64) -> String {
     }
 }
 
-/// The allowed ranges, by input. Public through [`range_of`] so that callers (the HTTP spec,
+/// The allowed ranges, by input. The lower ends are physical floors rather than zero, so that
+/// no subnormal number (a 1e-320 s duration, a 1e-322 m hip) reaches the numerics. Public through [`range_of`] so that callers (the HTTP spec,
 /// sweep axes) quote the same numbers.
-pub(crate) const RANGES: &[(&str, Range)] = &[
+pub const RANGES: &[(&str, Range)] = &[
     (
         "gravity",
-        Range::new(Bound::Open(0.0), Bound::Closed(100.0), "m/s^2"),
+        Range::new(Bound::Closed(0.01), Bound::Closed(100.0), "m/s^2"),
     ),
     (
         "hip_height",
-        Range::new(Bound::Open(0.0), Bound::Closed(10.0), "m"),
+        Range::new(Bound::Closed(0.01), Bound::Closed(10.0), "m"),
     ),
     (
         "mass",
-        Range::new(Bound::Open(0.0), Bound::Closed(100_000.0), "kg"),
+        Range::new(Bound::Closed(0.001), Bound::Closed(100_000.0), "kg"),
     ),
     (
         "foot_separation",
-        Range::new(Bound::Open(0.0), Bound::Closed(20.0), "m"),
+        Range::new(Bound::Closed(0.001), Bound::Closed(20.0), "m"),
     ),
     (
         "theta_rear_start",
@@ -196,11 +203,11 @@ pub(crate) const RANGES: &[(&str, Range)] = &[
     ),
     (
         "theta_dot_rear_start",
-        Range::new(Bound::Closed(-50.0), Bound::Open(0.0), "rad/s"),
+        Range::new(Bound::Closed(-50.0), Bound::Closed(-1e-6), "rad/s"),
     ),
     (
         "speed_start",
-        Range::new(Bound::Open(0.0), Bound::Closed(50.0), "m/s"),
+        Range::new(Bound::Closed(1e-6), Bound::Closed(50.0), "m/s"),
     ),
     (
         "theta_front_end",
@@ -228,11 +235,11 @@ pub(crate) const RANGES: &[(&str, Range)] = &[
     ),
     (
         "duration_min",
-        Range::new(Bound::Open(0.0), Bound::Open(60.0), "s"),
+        Range::new(Bound::Closed(1e-6), Bound::Open(60.0), "s"),
     ),
     (
         "duration_max",
-        Range::new(Bound::Open(0.0), Bound::Closed(60.0), "s"),
+        Range::new(Bound::Closed(1e-6), Bound::Closed(60.0), "s"),
     ),
 ];
 
@@ -244,7 +251,8 @@ pub fn range_of(name: &str) -> Option<String> {
     lookup(name).map(|r| r.describe())
 }
 
-pub(crate) fn lookup(name: &str) -> Option<Range> {
+/// The allowed range of a named input (`"mass"`, `"rtol"`, …).
+pub fn lookup(name: &str) -> Option<Range> {
     RANGES.iter().find(|(n, _)| *n == name).map(|(_, r)| *r)
 }
 
@@ -645,7 +653,7 @@ mod tests {
         assert_eq!(errors.0[0].field, "params.mass");
         assert_eq!(
             errors.0[0].message,
-            "must be > 0 kg and <= 100000 kg, got -1"
+            "must be >= 0.001 kg and <= 100000 kg, got -1"
         );
     }
 
