@@ -6,6 +6,7 @@ use std::sync::OnceLock;
 
 use utoipa::OpenApi;
 
+use super::dashboard;
 use super::error::{FieldErrorDto, Problem};
 use super::handlers::{self, HealthDto};
 
@@ -25,12 +26,14 @@ use super::handlers::{self, HealthDto};
         handlers::healthz,
         handlers::readyz,
         handlers::metrics,
-        handlers::openapi_json
+        handlers::openapi_json,
+        dashboard::index
     ),
     components(schemas(Problem, FieldErrorDto, HealthDto)),
     tags(
         (name = "solver", description = "The computations of API.md"),
-        (name = "operations", description = "Health, readiness, metrics and this document")
+        (name = "operations", description = "Health, readiness, metrics and this document"),
+        (name = "dashboard", description = "The page at / that plots the computations in a browser")
     )
 )]
 pub struct ApiDoc;

@@ -155,6 +155,7 @@ pub fn router(state: AppState) -> Router {
         .route("/metrics", get(handlers::metrics))
         .route("/openapi.json", get(handlers::openapi_json))
         .merge(swagger)
+        .merge(super::dashboard::routes())
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(middleware::from_fn(problem_json))
         .layer(middleware::from_fn_with_state(state.clone(), record_metrics))

@@ -1,0 +1,108 @@
+//! The dashboard: one page at `/` and its two assets, embedded in the binary at compile time
+//! (`assets/dashboard/`). The page's own script calls `/solve`, `/sweep` and `/phase-plane` and
+//! draws the answers as SVG in the browser; nothing is fetched from any other host, which the
+//! `Content-Security-Policy` header enforces.
+
+use std::sync::OnceLock;
+
+use axum::Router;
+use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use sha2::{Digest, Sha256};
+
+/// The page, its script and its style sheet, as built into the binary.
+const INDEX_HTML: &str = include_str!("../../assets/dashboard/index.html");
+const APP_JS: &str = include_str!("../../assets/dashboard/app.js");
+const STYLE_CSS: &str = include_str!("../../assets/dashboard/style.css");
+
+/// Only this origin: scripts, styles, images and `fetch` alike; no framing, no plugins.
+/// `data:` images are for the empty favicon, `blob:` for the download buttons.
+pub const CONTENT_SECURITY_POLICY: &str = "default-src 'self'; script-src 'self'; \
+    style-src 'self'; img-src 'self' data: blob:; connect-src 'self'; object-src 'none'; \
+    base-uri 'none'; form-action 'self'; frame-ancestors 'none'";
+
+/// The dashboard's routes, for the application router to merge.
+pub fn routes<S: Clone + Send + Sync + 'static>() -> Router<S> {
+    Router::new()
+        .route("/", get(index))
+        .route("/dashboard/app.js", get(app_js))
+        .route("/dashboard/style.css", get(style_css))
+}
+
+struct Asset {
+    body: &'static str,
+    content_type: &'static str,
+    etag: HeaderValue,
+}
+
+fn asset(which: usize) -> &'static Asset {
+    static ASSETS: OnceLock<[Asset; 3]> = OnceLock::new();
+    let make = |body: &'static str, content_type| {
+        let digest = Sha256::digest(body.as_bytes());
+        let hex: String = digest[..12].iter().map(|b| format!("{b:02x}")).collect();
+        Asset {
+            body,
+            content_type,
+            etag: HeaderValue::from_str(&format!("\"{hex}\"")).expect("hex is a valid header"),
+        }
+    };
+    &ASSETS.get_or_init(|| {
+        [
+            make(INDEX_HTML, "text/html; charset=utf-8"),
+            make(APP_JS, "text/javascript; charset=utf-8"),
+            make(STYLE_CSS, "text/css; charset=utf-8"),
+        ]
+    })[which]
+}
+
+/// Serves an asset with its ETag. `no-cache` makes the browser revalidate, so a new binary's
+/// page is seen at once, while an unchanged one costs a 304.
+fn serve(asset: &Asset, request: &HeaderMap) -> Response {
+    let headers = [
+        (header::ETAG, asset.etag.clone()),
+        (header::CACHE_CONTROL, HeaderValue::from_static("no-cache")),
+        (
+            header::CONTENT_SECURITY_POLICY,
+            HeaderValue::from_static(CONTENT_SECURITY_POLICY),
+        ),
+        (
+            header::X_CONTENT_TYPE_OPTIONS,
+            HeaderValue::from_static("nosniff"),
+        ),
+    ];
+    let fresh = request
+        .get(header::IF_NONE_MATCH)
+        .is_some_and(|v| v.as_bytes() == asset.etag.as_bytes());
+    if fresh {
+        return (StatusCode::NOT_MODIFIED, headers).into_response();
+    }
+    (
+        headers,
+        [(
+            header::CONTENT_TYPE,
+            HeaderValue::from_static(asset.content_type),
+        )],
+        asset.body,
+    )
+        .into_response()
+}
+
+/// The dashboard page: set the inputs of API.md, see the paper's plots.
+#[utoipa::path(get, path = "/", tag = "dashboard",
+    responses(
+        (status = 200, description = "The dashboard (HTML; its script and style sheet are under /dashboard/)",
+            body = String, content_type = "text/html"),
+        (status = 304, description = "Not modified (If-None-Match matched the ETag)")
+    ))]
+pub async fn index(request: HeaderMap) -> Response {
+    serve(asset(0), &request)
+}
+
+async fn app_js(request: HeaderMap) -> Response {
+    serve(asset(1), &request)
+}
+
+async fn style_css(request: HeaderMap) -> Response {
+    serve(asset(2), &request)
+}

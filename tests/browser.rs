@@ -1,0 +1,457 @@
+//! The dashboard in a real browser: the real binary on an ephemeral loopback port, Debian's
+//! Chromium headless, driven over its DevTools protocol (a WebSocket; ARCHITECTURE.md says why
+//! not WebDriver). The test loads `/`, waits for the plots, checks that every panel drew data,
+//! changes `foot_separation` and checks the plots changed, sends an invalid mass and checks the
+//! field's error, and checks from the browser's own network log that the page asked no host but
+//! its own. With `DASHBOARD_SCREENSHOT=docs/dashboard.png` it also writes the README's
+//! screenshot.
+
+use std::collections::BTreeMap;
+use std::io::{BufRead, BufReader};
+use std::net::TcpStream;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use base64::Engine;
+use serde_json::{Value, json};
+use tungstenite::stream::MaybeTlsStream;
+use tungstenite::{Message, WebSocket};
+
+const WAIT: Duration = Duration::from_secs(90);
+
+/// The real binary, serving on a port the OS picked.
+struct Server {
+    child: Child,
+    address: String,
+}
+
+impl Server {
+    fn start() -> Server {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_double-support"))
+            .args(["--bind", "127.0.0.1:0"])
+            .env("RUST_LOG", "warn")
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("the binary starts");
+        let mut line = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut line)
+            .expect("the binary prints its address");
+        let address = line
+            .trim()
+            .strip_prefix("listening on http://")
+            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
+            .to_string();
+        Server { child, address }
+    }
+}
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Where Chromium is: `$CHROMIUM`, else Debian's `/usr/bin/chromium`, else `chromium` or
+/// `chromium-browser` on the `PATH`. Missing, the test fails saying what to install.
+fn chromium_binary() -> PathBuf {
+    if let Some(path) = std::env::var_os("CHROMIUM") {
+        return PathBuf::from(path);
+    }
+    let debian = Path::new("/usr/bin/chromium");
+    if debian.exists() {
+        return debian.to_path_buf();
+    }
+    for name in ["chromium", "chromium-browser"] {
+        if let Some(dirs) = std::env::var_os("PATH") {
+            for dir in std::env::split_paths(&dirs) {
+                let candidate = dir.join(name);
+                if candidate.exists() {
+                    return candidate;
+                }
+            }
+        }
+    }
+    panic!(
+        "Chromium is not installed, and the dashboard's browser test needs it: install Debian's \
+         package with `apt-get install -y chromium` (as .ci/run does), or point CHROMIUM at a \
+         Chromium or Chrome binary"
+    );
+}
+
+/// Headless Chromium with a fresh profile, its DevTools endpoint on a port it picked.
+struct Browser {
+    child: Child,
+    devtools: String,
+    _profile: tempfile::TempDir,
+}
+
+impl Browser {
+    fn start() -> Browser {
+        let profile = tempfile::tempdir().expect("a temporary profile directory");
+        let mut child = Command::new(chromium_binary())
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+                "--no-first-run",
+                "--disable-quic",
+                "--disable-dev-shm-usage",
+                "--remote-debugging-address=127.0.0.1",
+                "--remote-debugging-port=0",
+                "--window-size=1400,1000",
+            ])
+            .arg(format!("--user-data-dir={}", profile.path().display()))
+            .arg("about:blank")
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("cannot start Chromium: {e}"));
+        // Chromium prints `DevTools listening on ws://…` on stderr; the rest is drained so that
+        // it never blocks on a full pipe.
+        let stderr = child.stderr.take().unwrap();
+        let (found, address) = mpsc::channel();
+        std::thread::spawn(move || {
+            let mut found = Some(found);
+            for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+                if let Some(url) = line.strip_prefix("DevTools listening on ") {
+                    if let Some(found) = found.take() {
+                        let _ = found.send(url.trim().to_string());
+                    }
+                } else if std::env::var_os("BROWSER_TEST_VERBOSE").is_some() {
+                    eprintln!("chromium: {line}");
+                }
+            }
+        });
+        let devtools = match address.recv_timeout(Duration::from_secs(60)) {
+            Ok(url) => url,
+            Err(_) => {
+                let _ = child.kill();
+                panic!("Chromium did not print its DevTools address within 60 s");
+            }
+        };
+        Browser {
+            child,
+            devtools,
+            _profile: profile,
+        }
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// A DevTools session on one page: commands by id, events kept for later checks.
+struct Page {
+    socket: WebSocket<MaybeTlsStream<TcpStream>>,
+    session: Option<String>,
+    next_id: u64,
+    events: Vec<Value>,
+}
+
+impl Page {
+    fn open(browser: &Browser) -> Page {
+        let (socket, _) = tungstenite::connect(browser.devtools.as_str())
+            .expect("connects to Chromium's DevTools");
+        if let MaybeTlsStream::Plain(stream) = socket.get_ref() {
+            stream
+                .set_read_timeout(Some(Duration::from_secs(60)))
+                .unwrap();
+        }
+        let mut page = Page {
+            socket,
+            session: None,
+            next_id: 0,
+            events: Vec::new(),
+        };
+        let target = page.call("Target.createTarget", json!({"url": "about:blank"}));
+        let attached = page.call(
+            "Target.attachToTarget",
+            json!({"targetId": target["targetId"], "flatten": true}),
+        );
+        page.session = Some(attached["sessionId"].as_str().unwrap().to_string());
+        for domain in ["Network.enable", "Page.enable", "Runtime.enable"] {
+            page.call(domain, json!({}));
+        }
+        page.call(
+            "Emulation.setDeviceMetricsOverride",
+            json!({"width": 1400, "height": 1000, "deviceScaleFactor": 1, "mobile": false}),
+        );
+        page
+    }
+
+    /// Sends one command and waits for its answer; events that arrive meanwhile are kept.
+    fn call(&mut self, method: &str, params: Value) -> Value {
+        self.next_id += 1;
+        let id = self.next_id;
+        let mut message = json!({"id": id, "method": method, "params": params});
+        if let Some(session) = &self.session {
+            message["sessionId"] = json!(session);
+        }
+        self.socket
+            .send(Message::text(message.to_string()))
+            .expect("sends to DevTools");
+        loop {
+            let text = match self.socket.read().expect("reads from DevTools") {
+                Message::Text(text) => text,
+                _ => continue,
+            };
+            let value: Value = serde_json::from_str(text.as_str()).expect("DevTools sends JSON");
+            if value["id"] == json!(id) {
+                if let Some(error) = value.get("error") {
+                    panic!("{method} failed: {error}");
+                }
+                return value["result"].clone();
+            }
+            if value.get("method").is_some() {
+                self.events.push(value);
+            }
+        }
+    }
+
+    /// The value of a JavaScript expression in the page (promises awaited).
+    fn eval(&mut self, expression: &str) -> Value {
+        let result = self.call(
+            "Runtime.evaluate",
+            json!({"expression": expression, "returnByValue": true, "awaitPromise": true}),
+        );
+        if let Some(details) = result.get("exceptionDetails") {
+            panic!("{expression} threw: {details}");
+        }
+        result["result"]["value"].clone()
+    }
+
+    /// Waits until `expression` is true in the page.
+    fn wait_for(&mut self, what: &str, expression: &str) {
+        let started = Instant::now();
+        while self.eval(expression) != json!(true) {
+            if started.elapsed() > WAIT {
+                let state = self.eval(
+                    "JSON.stringify({body: {...document.body.dataset}, \
+                     status: document.getElementById('status').textContent})",
+                );
+                panic!("timed out waiting for {what}; page state {state}");
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// Sets an input's value and fires `input`, as typing would.
+    fn set_input(&mut self, id: &str, value: &str) {
+        self.eval(&format!(
+            "(() => {{ const e = document.getElementById({id:?}); e.focus(); e.value = {value:?}; \
+             e.dispatchEvent(new Event('input', {{bubbles: true}})); return true; }})()"
+        ));
+    }
+
+    fn wait_until_settled(&mut self, solves_before: u64) {
+        self.wait_for(
+            "the page to finish its requests",
+            &format!(
+                "document.body.dataset.state === 'ready' && document.body.dataset.pending === '0' \
+                 && Number(document.body.dataset.solves || 0) > {solves_before}"
+            ),
+        );
+    }
+
+    fn solves(&mut self) -> u64 {
+        self.eval("Number(document.body.dataset.solves || 0)")
+            .as_u64()
+            .unwrap()
+    }
+}
+
+/// Per panel, what it drew: every data path with its points, and the reference lines.
+const SNAPSHOT: &str = r#"Object.fromEntries([...document.querySelectorAll('[data-panel]')].map(p => [
+  p.dataset.panel,
+  {
+    paths: [...p.querySelectorAll('svg path.series')]
+      .map(e => ({ points: Number(e.dataset.points), d: e.getAttribute('d') })),
+    references: [...p.querySelectorAll('svg line.reference')]
+      .map(e => [e.getAttribute('x1'), e.getAttribute('y1')].join(',')),
+    text: p.innerText,
+  }
+]))"#;
+
+fn snapshot(page: &mut Page) -> BTreeMap<String, Value> {
+    serde_json::from_value(page.eval(SNAPSHOT)).unwrap()
+}
+
+/// Data paths with at least two points in `panel`.
+fn drawn(snapshot: &BTreeMap<String, Value>, panel: &str) -> usize {
+    snapshot[panel]["paths"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|p| p["points"].as_u64().unwrap_or(0) >= 2)
+        .count()
+}
+
+const PLOTTED: [(&str, usize); 6] = [
+    ("kinematics", 4), // θ_R, θ_F; θ̇_R; θ̈_R
+    ("forces", 3),     // F_R, F_F, the fitted line
+    ("powers", 2),     // P_R, P_F
+    ("epsilon", 1),    // ε(t_f)
+    ("sweep", 8),      // t_f; three forces; four works
+    ("phase", 12),     // 80 trajectories by default, and the nullclines
+];
+
+#[test]
+fn the_dashboard_plots_the_papers_case_follows_its_inputs_and_asks_no_other_host() {
+    let server = Server::start();
+    let browser = Browser::start();
+    let mut page = Page::open(&browser);
+    let origin = format!("http://{}", server.address);
+    page.call("Page.navigate", json!({"url": format!("{origin}/")}));
+
+    // The paper's case, plotted.
+    page.wait_until_settled(0);
+    let before = snapshot(&mut page);
+    for (panel, least) in PLOTTED {
+        let n = drawn(&before, panel);
+        assert!(
+            n >= least,
+            "panel {panel} drew {n} data paths, expected at least {least}: {}",
+            before[panel]
+        );
+    }
+    let summary = before["summary"]["text"].as_str().unwrap();
+    assert!(
+        summary.contains("feasible: the rear leg never pulls")
+            && summary.contains("friction needs μ ≥ 0.475"),
+        "{summary}"
+    );
+    assert!(
+        before["powers"]["text"]
+            .as_str()
+            .unwrap()
+            .contains("rear leg"),
+        "the work table is missing: {}",
+        before["powers"]["text"]
+    );
+    assert!(
+        before["epsilon"]["text"]
+            .as_str()
+            .unwrap()
+            .contains("0.118164 s"),
+        "the root is not reported: {}",
+        before["epsilon"]["text"]
+    );
+
+    // A longer step: every panel redraws. The sweep varies foot_separation itself, so there
+    // only the marker of the current value moves.
+    let solves = page.solves();
+    page.set_input("foot_separation", "0.9");
+    page.wait_until_settled(solves);
+    let after = snapshot(&mut page);
+    for (panel, least) in PLOTTED {
+        assert!(drawn(&after, panel) >= least, "panel {panel} lost its data");
+        assert_ne!(
+            before[panel], after[panel],
+            "panel {panel} did not change with foot_separation"
+        );
+    }
+
+    // An invalid mass: the service's problem JSON, shown next to the field.
+    page.set_input("mass", "-1");
+    page.wait_for(
+        "the mass field's error",
+        "(document.querySelector('[data-error-for=\"params.mass\"]').textContent || '')\
+         .includes('must be > 0') && document.body.dataset.pending === '0'",
+    );
+    assert_eq!(
+        page.eval("document.getElementById('mass').getAttribute('aria-invalid')"),
+        json!("true")
+    );
+    let error = page.eval("document.querySelector('[data-error-for=\"params.mass\"]').textContent");
+    assert!(
+        error.as_str().unwrap().contains("kg"),
+        "the message is the service's: {error}"
+    );
+
+    // Back to the paper's case: the error goes, the plots come back.
+    let solves = page.solves();
+    page.set_input("foot_separation", "0.8");
+    page.set_input("mass", "70");
+    page.wait_until_settled(solves);
+    assert_eq!(
+        page.eval("document.querySelector('[data-error-for=\"params.mass\"]').textContent"),
+        json!("")
+    );
+    assert_eq!(snapshot(&mut page)["kinematics"], before["kinematics"]);
+
+    // The CSV button asks the service for the same solve as CSV.
+    page.eval("document.getElementById('download-csv').click(), true");
+    page.wait_for(
+        "the CSV download's request",
+        "document.body.dataset.pending === '0'",
+    );
+
+    // Everything the page asked for came from its own origin (the browser's network log).
+    let requests: Vec<String> = page
+        .events
+        .iter()
+        .filter(|e| e["method"] == "Network.requestWillBeSent")
+        .map(|e| e["params"]["request"]["url"].as_str().unwrap().to_string())
+        .collect();
+    for path in ["/", "/dashboard/app.js", "/dashboard/style.css", "/solve", "/sweep"] {
+        let url = format!("{origin}{path}");
+        assert!(requests.contains(&url), "no request for {url} in {requests:?}");
+    }
+    assert!(
+        requests.iter().any(|u| u.contains("/phase-plane")),
+        "{requests:?}"
+    );
+    assert!(requests.iter().any(|u| u.contains("/solve?format=csv")));
+    let foreign: Vec<&String> = requests
+        .iter()
+        .filter(|u| !u.starts_with(&format!("{origin}/")) && !u.starts_with("data:"))
+        .collect();
+    assert!(
+        foreign.is_empty(),
+        "the page asked other hosts: {foreign:?}"
+    );
+    let exceptions: Vec<&Value> = page
+        .events
+        .iter()
+        .filter(|e| e["method"] == "Runtime.exceptionThrown")
+        .collect();
+    assert!(exceptions.is_empty(), "the page threw: {exceptions:?}");
+
+    // The screenshot: always taken (so that taking it is tested), written when asked for.
+    let metrics = page.call("Page.getLayoutMetrics", json!({}));
+    let size = &metrics["cssContentSize"];
+    let shot = page.call(
+        "Page.captureScreenshot",
+        json!({
+            "format": "png",
+            "captureBeyondViewport": true,
+            "clip": {"x": 0, "y": 0, "width": size["width"], "height": size["height"], "scale": 1},
+        }),
+    );
+    let png = base64::engine::general_purpose::STANDARD
+        .decode(shot["data"].as_str().unwrap())
+        .unwrap();
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"));
+    if let Some(path) = std::env::var_os("DASHBOARD_SCREENSHOT") {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+        if let Some(dir) = path.parent() {
+            std::fs::create_dir_all(dir).unwrap();
+        }
+        std::fs::write(&path, &png).unwrap();
+        eprintln!("wrote {}", path.display());
+    }
+}
