@@ -240,7 +240,7 @@ impl Page {
         while self.eval(expression) != json!(true) {
             if started.elapsed() > WAIT {
                 let state = self.eval(
-                    "JSON.stringify({body: {...document.body.dataset}, \
+                    "JSON.stringify(document.body && {body: {...document.body.dataset}, \
                      status: document.getElementById('status').textContent})",
                 );
                 panic!("timed out waiting for {what}; page state {state}");
@@ -261,8 +261,8 @@ impl Page {
         self.wait_for(
             "the page to finish its requests",
             &format!(
-                "document.body.dataset.state === 'ready' && document.body.dataset.pending === '0' \
-                 && Number(document.body.dataset.solves || 0) > {solves_before}"
+                "document.readyState !== 'loading' && document.body.dataset.state === 'ready' \
+                 && document.body.dataset.pending === '0' && Number(document.body.dataset.solves || 0) > {solves_before}"
             ),
         );
     }
@@ -407,9 +407,18 @@ fn the_dashboard_plots_the_papers_case_follows_its_inputs_and_asks_no_other_host
         .filter(|e| e["method"] == "Network.requestWillBeSent")
         .map(|e| e["params"]["request"]["url"].as_str().unwrap().to_string())
         .collect();
-    for path in ["/", "/dashboard/app.js", "/dashboard/style.css", "/solve", "/sweep"] {
+    for path in [
+        "/",
+        "/dashboard/app.js",
+        "/dashboard/style.css",
+        "/solve",
+        "/sweep",
+    ] {
         let url = format!("{origin}{path}");
-        assert!(requests.contains(&url), "no request for {url} in {requests:?}");
+        assert!(
+            requests.contains(&url),
+            "no request for {url} in {requests:?}"
+        );
     }
     assert!(
         requests.iter().any(|u| u.contains("/phase-plane")),
@@ -432,6 +441,7 @@ fn the_dashboard_plots_the_papers_case_follows_its_inputs_and_asks_no_other_host
     assert!(exceptions.is_empty(), "the page threw: {exceptions:?}");
 
     // The screenshot: always taken (so that taking it is tested), written when asked for.
+    page.eval("document.activeElement && document.activeElement.blur(), true");
     let metrics = page.call("Page.getLayoutMetrics", json!({}));
     let size = &metrics["cssContentSize"];
     let shot = page.call(

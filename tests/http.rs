@@ -671,3 +671,58 @@ async fn responses_are_compressed_when_the_client_accepts_gzip_and_carry_a_reque
         .unwrap();
     assert_eq!(send(&app(), given).await.header("x-request-id"), "abc-123");
 }
+
+#[tokio::test]
+async fn the_dashboard_page_and_its_assets_are_served_from_the_binary_with_their_types() {
+    let app = app();
+    for (path, content_type) in [
+        ("/", "text/html; charset=utf-8"),
+        ("/dashboard/app.js", "text/javascript; charset=utf-8"),
+        ("/dashboard/style.css", "text/css; charset=utf-8"),
+    ] {
+        let answer = send(&app, get(path)).await;
+        assert_eq!(answer.status, StatusCode::OK, "{path}");
+        assert_eq!(answer.header("content-type"), content_type, "{path}");
+        assert_eq!(answer.header("cache-control"), "no-cache", "{path}");
+        assert!(
+            answer
+                .header("content-security-policy")
+                .starts_with("default-src 'self'"),
+            "{path}"
+        );
+        assert!(!answer.body.is_empty(), "{path}");
+
+        // Revalidation with the ETag costs a 304 and no body.
+        let etag = answer.header("etag").to_string();
+        let request = Request::builder()
+            .uri(path)
+            .header(header::IF_NONE_MATCH, &etag)
+            .body(Body::empty())
+            .unwrap();
+        let again = send(&app, request).await;
+        assert_eq!(again.status, StatusCode::NOT_MODIFIED, "{path}");
+        assert!(again.body.is_empty(), "{path}");
+    }
+    let page = send(&app, get("/")).await;
+    let html = String::from_utf8(page.body.to_vec()).unwrap();
+    assert!(html.contains("/dashboard/app.js") && html.contains("/docs/"));
+    // Nothing from another host: no absolute http(s) URL outside the SVG namespace.
+    for asset in ["/", "/dashboard/app.js", "/dashboard/style.css"] {
+        let text = String::from_utf8(send(&app, get(asset)).await.body.to_vec()).unwrap();
+        let external: Vec<&str> = text
+            .match_indices("http")
+            .map(|(i, _)| &text[i..(i + 40).min(text.len())])
+            .filter(|s| s.starts_with("http://") || s.starts_with("https://"))
+            .filter(|s| !s.starts_with("http://www.w3.org/2000/svg"))
+            .collect();
+        assert!(external.is_empty(), "{asset} names {external:?}");
+    }
+}
+
+#[tokio::test]
+async fn the_dashboard_is_in_the_spec_and_posting_to_it_is_a_problem() {
+    let spec: Value = serde_json::from_str(spec_json()).unwrap();
+    assert!(spec["paths"]["/"]["get"]["responses"]["200"]["content"]["text/html"].is_object());
+    let answer = send(&app(), post_json("/", "{}")).await;
+    assert_problem(&answer, 405, "method-not-allowed");
+}

@@ -29,11 +29,12 @@ function el(name, attrs = {}, parent = null) {
   return node;
 }
 
-/// Tick values covering [lo, hi]: steps of 1, 2 or 5 times a power of ten, about `count` of them.
+/// Tick values covering [lo, hi]: steps of 1, 2, 2.5 or 5 times a power of ten, the finest
+/// that gives at most `count` + 1 ticks.
 function niceTicks(lo, hi, count) {
-  const raw = (hi - lo) / Math.max(count, 1);
-  const power = Math.pow(10, Math.floor(Math.log10(raw)));
-  const step = [1, 2, 2.5, 5, 10].map((m) => m * power).find((s) => s >= raw) || raw;
+  const span = hi - lo;
+  const power = Math.pow(10, Math.floor(Math.log10(span / Math.max(count, 1))) - 1);
+  const step = [1, 2, 2.5, 5, 10, 20, 25, 50, 100].map((m) => m * power).find((s) => span / s <= count + 1) || span;
   const ticks = [];
   for (let v = Math.ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) {
     ticks.push(Math.abs(v) < step * 1e-9 ? 0 : v);
@@ -41,12 +42,14 @@ function niceTicks(lo, hi, count) {
   return { ticks, step };
 }
 
+/// A tick label with as many decimals as the step needs.
 function formatTick(v, step) {
   if (v === 0) return "0";
   const abs = Math.abs(v);
-  if (abs >= 1e5 || abs < 1e-3) return v.toExponential(1).replace("e+", "e");
-  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
-  return v.toFixed(Math.min(decimals + (step % 1 !== 0 && (step * 10 ** decimals) % 1 ? 1 : 0), 6));
+  if (abs >= 1e5 || abs < 1e-4) return v.toExponential(1).replace("e+", "e");
+  let decimals = 0;
+  while (decimals < 8 && Math.abs(Math.round(step * 10 ** decimals) - step * 10 ** decimals) > 1e-6) decimals++;
+  return v.toFixed(decimals);
 }
 
 /// `[lo, hi]` of the finite numbers in `values`, padded by 5 %, never empty.
@@ -80,7 +83,9 @@ function plot(svg, spec) {
   const box = svg.viewBox.baseVal;
   const width = box.width;
   const height = box.height;
-  const margin = { left: 64, right: 14, top: 28, bottom: 40 };
+  const entries = legendEntries(spec);
+  const legendRows = layoutLegend(entries, 64, width - 14);
+  const margin = { left: 64, right: 14, top: 12 + 13 * Math.max(legendRows, 1), bottom: 40 };
   const plotW = width - margin.left - margin.right;
   const plotH = height - margin.top - margin.bottom;
   svg.replaceChildren();
@@ -113,9 +118,8 @@ function plot(svg, spec) {
     el("text", { x: margin.left - 7, y: y + 4, "text-anchor": "end" }, axes).textContent = formatTick(v, yt.step);
   }
   el("rect", { x: margin.left, y: margin.top, width: plotW, height: plotH, fill: "none", stroke: COLORS.axis }, axes);
-  el("text", { x: margin.left + plotW / 2, y: height - 6, "text-anchor": "middle", "font-size": 12 }, axes).textContent =
-    spec.xLabel || "";
-  el(
+  label(el("text", { x: margin.left + plotW / 2, y: height - 6, "text-anchor": "middle", "font-size": 12 }, axes), spec.xLabel || "");
+  const yTitle = el(
     "text",
     {
       x: 14,
@@ -125,7 +129,8 @@ function plot(svg, spec) {
       transform: `rotate(-90 14 ${margin.top + plotH / 2})`,
     },
     axes,
-  ).textContent = spec.yLabel || "";
+  );
+  label(yTitle, spec.yLabel || "");
 
   // Data, clipped to the plot area.
   const clipId = `clip-${++clipCounter}`;
@@ -185,7 +190,21 @@ function plot(svg, spec) {
     }
   }
 
-  // Legend across the top: every labelled series, marker kind and reference line, once each.
+  const legend = el("g", { class: "legend", "font-size": 11 }, svg);
+  for (const e of entries) {
+    if (e.kind === "line") {
+      el("line", { x1: e.x, x2: e.x + 18, y1: e.y - 4, y2: e.y - 4, stroke: e.color, "stroke-width": 2, "stroke-dasharray": e.dash || "none" }, legend);
+    } else if (e.kind === "cross") {
+      el("path", { d: `M${e.x + 5} ${e.y - 8}L${e.x + 13} ${e.y}M${e.x + 5} ${e.y}L${e.x + 13} ${e.y - 8}`, stroke: e.color, "stroke-width": 2 }, legend);
+    } else {
+      el("circle", { cx: e.x + 9, cy: e.y - 4, r: 4, fill: "white", stroke: e.color, "stroke-width": 2 }, legend);
+    }
+    label(el("text", { x: e.x + 22, y: e.y, fill: COLORS.axis }, legend), e.label);
+  }
+}
+
+/// The legend: every labelled series, reference line and marker kind, once each.
+function legendEntries(spec) {
   const entries = [];
   const seen = new Set();
   const add = (label, color, kind, dash) => {
@@ -193,28 +212,38 @@ function plot(svg, spec) {
     seen.add(label);
     entries.push({ label, color, kind, dash });
   };
-  for (const s of series) add(s.label, s.color, "line", s.dash);
-  for (const l of [...vlines, ...hlines]) add(l.label, l.color || COLORS.reference, "line", l.dash || "4 3");
-  for (const m of markers) add(m.label, m.color, m.shape || "circle");
-  const legend = el("g", { class: "legend", "font-size": 11 }, svg);
-  let lx = margin.left;
-  let ly = 14;
+  for (const s of spec.series || []) add(s.label, s.color, "line", s.dash);
+  for (const l of [...(spec.vlines || []), ...(spec.hlines || [])]) add(l.label, l.color || COLORS.reference, "line", l.dash || "4 3");
+  for (const m of spec.markers || []) add(m.label, m.color, m.shape || "circle");
+  return entries;
+}
+
+/// Places the legend's entries in rows between `left` and `right`; returns the number of rows.
+function layoutLegend(entries, left, right) {
+  let x = left;
+  let row = 0;
   for (const e of entries) {
-    const w = 26 + e.label.length * 6.2;
-    if (lx + w > width - margin.right && lx > margin.left) {
-      lx = margin.left;
-      ly += 13;
+    const w = 26 + e.label.replace(/_/g, "").length * 6;
+    if (x + w > right && x > left) {
+      x = left;
+      row++;
     }
-    if (e.kind === "line") {
-      el("line", { x1: lx, x2: lx + 18, y1: ly - 4, y2: ly - 4, stroke: e.color, "stroke-width": 2, "stroke-dasharray": e.dash || "none" }, legend);
-    } else if (e.kind === "cross") {
-      el("path", { d: `M${lx + 5} ${ly - 8}L${lx + 13} ${ly}M${lx + 5} ${ly}L${lx + 13} ${ly - 8}`, stroke: e.color, "stroke-width": 2 }, legend);
-    } else {
-      el("circle", { cx: lx + 9, cy: ly - 4, r: 4, fill: "white", stroke: e.color, "stroke-width": 2 }, legend);
-    }
-    el("text", { x: lx + 22, y: ly, fill: COLORS.axis }, legend).textContent = e.label;
-    lx += w;
+    e.x = x;
+    e.y = 14 + 13 * row;
+    x += w;
   }
+  return entries.length ? row + 1 : 0;
+}
+
+/// Writes `text` into an SVG text node, `_X` as a subscript X (`θ_R`, `t_f`).
+function label(node, text) {
+  const parts = text.split(/_([A-Za-z0-9]+)/);
+  for (let i = 0; i < parts.length; i++) {
+    if (!parts[i]) continue;
+    const span = el("tspan", i % 2 ? { "baseline-shift": "sub", "font-size": "75%" } : {}, node);
+    span.textContent = parts[i];
+  }
+  return node;
 }
 
 /// An empty plot that says why it is empty.

@@ -5,8 +5,8 @@
 
 pub mod cache;
 pub mod config;
-pub mod dashboard;
 pub mod csv;
+pub mod dashboard;
 pub mod encoding;
 pub mod error;
 pub mod handlers;
