@@ -393,6 +393,31 @@ fn the_dashboard_plots_the_papers_case_follows_its_inputs_and_asks_no_other_host
     );
     assert_eq!(snapshot(&mut page)["kinematics"], before["kinematics"]);
 
+    // A sweep that reaches into steps too short for a DSP marks those points.
+    let sweeps = page.eval("Number(document.body.dataset.sweeps)");
+    page.set_input("sweep-start", "0.5");
+    page.wait_for(
+        "the sweep with points without a DSP",
+        &format!(
+            "Number(document.body.dataset.sweeps) > {sweeps} && document.body.dataset.pending === '0'"
+        ),
+    );
+    let crosses = page.eval("document.querySelectorAll('#plot-sweep-duration path.cross').length");
+    assert!(
+        crosses.as_u64().unwrap() >= 1,
+        "no no_solution marks: {crosses}"
+    );
+    let note = page.eval("document.getElementById('sweep-note').textContent");
+    assert!(note.as_str().unwrap().contains("without a DSP"), "{note}");
+    page.set_input("sweep-start", "0.7");
+    page.wait_for(
+        "the sweep back on its range",
+        &format!(
+            "Number(document.body.dataset.sweeps) > {} && document.body.dataset.pending === '0'",
+            sweeps.as_u64().unwrap() + 1
+        ),
+    );
+
     // The CSV button asks the service for the same solve as CSV.
     page.eval("document.getElementById('download-csv').click(), true");
     page.wait_for(
@@ -424,7 +449,20 @@ fn the_dashboard_plots_the_papers_case_follows_its_inputs_and_asks_no_other_host
         requests.iter().any(|u| u.contains("/phase-plane")),
         "{requests:?}"
     );
-    assert!(requests.iter().any(|u| u.contains("/solve?format=csv")));
+    let csv = page.events.iter().any(|e| {
+        let request = &e["params"]["request"];
+        e["method"] == "Network.requestWillBeSent"
+            && request["url"] == json!(format!("{origin}/solve"))
+            && request["headers"].as_object().is_some_and(|headers| {
+                headers
+                    .iter()
+                    .any(|(k, v)| k.eq_ignore_ascii_case("accept") && v == "text/csv")
+            })
+    });
+    assert!(
+        csv,
+        "the CSV button made no `Accept: text/csv` request to /solve"
+    );
     let foreign: Vec<&String> = requests
         .iter()
         .filter(|u| !u.starts_with(&format!("{origin}/")) && !u.starts_with("data:"))

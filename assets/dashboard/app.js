@@ -78,7 +78,8 @@ let clipCounter = 0;
 /// spec = { xLabel, yLabel, series: [{ x, y, label, color, dash, width }],
 ///          markers: [{ x, y, label, color, shape: "circle" | "cross", bottom }],
 ///          vlines: [{ x, label, color, dash }], hlines: [{ y, label, color, dash }],
-///          xDomain, yDomain, arrows: [{ x, y, dx, dy }] (in data units) }
+///          xDomain, yDomain, arrows: [{ x, y, dx, dy }] (in data units),
+///          xLabelVerbatim: no subscripts in the x title }
 function plot(svg, spec) {
   const box = svg.viewBox.baseVal;
   const width = box.width;
@@ -118,7 +119,10 @@ function plot(svg, spec) {
     el("text", { x: margin.left - 7, y: y + 4, "text-anchor": "end" }, axes).textContent = formatTick(v, yt.step);
   }
   el("rect", { x: margin.left, y: margin.top, width: plotW, height: plotH, fill: "none", stroke: COLORS.axis }, axes);
-  label(el("text", { x: margin.left + plotW / 2, y: height - 6, "text-anchor": "middle", "font-size": 12 }, axes), spec.xLabel || "");
+  const xTitle = el("text", { x: margin.left + plotW / 2, y: height - 6, "text-anchor": "middle", "font-size": 12 }, axes);
+  // A parameter's name (`foot_separation`) is shown as is; elsewhere `_X` is a subscript.
+  if (spec.xLabelVerbatim) xTitle.textContent = spec.xLabel;
+  else label(xTitle, spec.xLabel || "");
   const yTitle = el(
     "text",
     {
@@ -184,7 +188,7 @@ function plot(svg, spec) {
     const x = sx(m.x);
     const y = m.bottom ? margin.top + plotH - 8 : sy(m.y);
     if (m.shape === "cross") {
-      el("path", { d: `M${x - 5} ${y - 5}L${x + 5} ${y + 5}M${x - 5} ${y + 5}L${x + 5} ${y - 5}`, stroke: m.color, "stroke-width": 2, class: "marker" }, data);
+      el("path", { d: `M${x - 5} ${y - 5}L${x + 5} ${y + 5}M${x - 5} ${y + 5}L${x + 5} ${y - 5}`, stroke: m.color, "stroke-width": 2, class: "marker cross" }, data);
     } else {
       el("circle", { cx: x, cy: y, r: m.r || 5, fill: m.fill || "white", stroke: m.color, "stroke-width": 2, class: "marker" }, data);
     }
@@ -376,9 +380,10 @@ function setPending(delta) {
 
 /// POSTs `body` to `path`; resolves to `{ ok, status, json, text }`, or null when superseded.
 async function post(path, body, accept = "application/json") {
-  if (inFlight[path]) inFlight[path].abort();
+  const key = `${path} ${accept}`;
+  if (inFlight[key]) inFlight[key].abort();
   const controller = new AbortController();
-  inFlight[path] = controller;
+  inFlight[key] = controller;
   setPending(1);
   try {
     const response = await fetch(path, {
@@ -399,7 +404,7 @@ async function post(path, body, accept = "application/json") {
     if (error.name === "AbortError") return null;
     return { ok: false, status: 0, json: { title: "the service did not answer", detail: String(error) }, text: "" };
   } finally {
-    if (inFlight[path] === controller) delete inFlight[path];
+    if (inFlight[key] === controller) delete inFlight[key];
     setPending(-1);
   }
 }
@@ -543,15 +548,20 @@ function renderSolve(r) {
 
   const curve = r.epsilon_curve;
   if (curve && curve.duration.length) {
-    const reached = curve.epsilon.map((e, i) => (curve.outcome[i] === "reached" || curve.outcome[i] === "reaches_target" || Number.isFinite(e) ? e : NaN));
+    // Trials that ended early (the hip turned back, the leg lay flat) have no miss to plot.
+    const reached = curve.epsilon.map((e, i) => (curve.outcome[i] === "reached" ? e : NaN));
+    const early = curve.duration
+      .map((d, i) => ({ x: d, y: 0, bottom: true, shape: "cross", color: COLORS.reference, outcome: curve.outcome[i] }))
+      .filter((m) => m.outcome !== "reached")
+      .map((m, i) => ({ ...m, label: i === 0 ? "trial ended early" : "" }));
     plot($("plot-epsilon"), {
       xLabel: "trial duration t_f [s]",
       yLabel: "ε = θ_R(t_f) − θ_Rf [rad]",
       series: [{ x: curve.duration, y: reached, label: "ε(t_f)", color: COLORS.rear }],
       hlines: [{ y: 0, label: "ε = 0" }],
-      markers: r.shooting.roots.map((root, i) => ({ x: root, y: 0, color: COLORS.bad, label: i === 0 ? "root (the DSP duration)" : "another root" })),
+      markers: [...early, ...r.shooting.roots.map((root, i) => ({ x: root, y: 0, color: COLORS.bad, label: i === 0 ? "root (the DSP duration)" : "another root" }))],
     });
-    const others = curve.outcome.filter((o) => typeof o === "string" && o !== "ok" && o !== "reached");
+    const others = curve.outcome.filter((o) => o !== "reached");
     $("roots").textContent =
       `Root${r.shooting.roots.length > 1 ? "s" : ""}: ${r.shooting.roots.map((x) => `${fmt(x, 6)} s`).join(", ")} ` +
       `(${r.shooting.iterations} Newton iterations, residual ${fmt(r.shooting.residual, 2)} rad).` +
@@ -656,6 +666,7 @@ async function runSweep() {
   error.textContent = "";
   markStale(["sweep"], false);
   renderSweep(answer.json, parameter, base[parameter]);
+  document.body.dataset.sweeps = String(Number(document.body.dataset.sweeps || 0) + 1);
   markReady("sweep");
 }
 
@@ -670,6 +681,7 @@ function renderSweep(r, parameter, current) {
   const dots = (series) => series.map((s) => ({ ...s, width: 2 }));
   plot($("plot-sweep-duration"), {
     xLabel,
+    xLabelVerbatim: true,
     yLabel: "DSP duration t_f [s]",
     series: dots([{ x, y: ok((p) => p.duration), label: "t_f", color: COLORS.rear }]),
     markers: [...ok((p) => p.duration).map((y, i) => ({ x: x[i], y, color: COLORS.rear, r: 2.5, fill: COLORS.rear })).filter((m) => Number.isFinite(m.y)), ...noDsp],
@@ -677,6 +689,7 @@ function renderSweep(r, parameter, current) {
   });
   plot($("plot-sweep-forces"), {
     xLabel,
+    xLabelVerbatim: true,
     yLabel: "force [N]",
     series: [
       { x, y: ok((p) => p.summary.force_rear_start), label: "F_R at start", color: COLORS.rear },
@@ -688,6 +701,7 @@ function renderSweep(r, parameter, current) {
   });
   plot($("plot-sweep-work"), {
     xLabel,
+    xLabelVerbatim: true,
     yLabel: "work [J]",
     series: [
       { x, y: ok((p) => p.summary.work.rear.positive), label: "rear +", color: COLORS.rear },
@@ -857,7 +871,7 @@ function start() {
   });
   $("download-csv").addEventListener("click", async () => {
     if (!lastSolve) return;
-    const answer = await post("/solve?format=csv", lastSolve.body, "text/csv");
+    const answer = await post("/solve", lastSolve.body, "text/csv");
     if (answer && answer.ok) download("double-support-solve.csv", "text/csv", answer.text);
   });
   runSolve();
