@@ -61,7 +61,14 @@ impl Drop for Server {
 /// `chromium-browser` on the `PATH`. Missing, the test fails saying what to install.
 fn chromium_binary() -> PathBuf {
     if let Some(path) = std::env::var_os("CHROMIUM") {
-        return PathBuf::from(path);
+        let path = PathBuf::from(path);
+        assert!(
+            path.exists(),
+            "CHROMIUM={} does not exist: install Debian's chromium with \
+             `apt-get install -y chromium` (as .ci/run does), or point CHROMIUM at a Chromium binary",
+            path.display()
+        );
+        return path;
     }
     let debian = Path::new("/usr/bin/chromium");
     if debian.exists() {
