@@ -377,7 +377,7 @@ fn the_dashboard_plots_the_papers_case_follows_its_inputs_and_asks_no_other_host
     page.wait_for(
         "the mass field's error",
         "(document.querySelector('[data-error-for=\"params.mass\"]').textContent || '')\
-         .includes('must be > 0') && document.body.dataset.pending === '0'",
+         .includes('must be >= 0.001 kg') && document.body.dataset.pending === '0'",
     );
     assert_eq!(
         page.eval("document.getElementById('mass').getAttribute('aria-invalid')"),

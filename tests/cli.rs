@@ -377,3 +377,19 @@ fn a_step_too_short_for_the_leg_angles_has_no_dsp_and_says_why() {
         "{detail}"
     );
 }
+
+#[test]
+fn subnormal_inputs_are_refused_before_the_numerics() {
+    // Found by the structured solve fuzzer: a 1e-320 s search start with a 1e-322 m hip made a
+    // scan trial of zero length.
+    rejects(
+        r#"{"params": {"hip_height": 3.16e-322}, "numerics": {"duration_min": 8.2e-320}}"#,
+        "params.hip_height",
+        "must be >= 0.01 m",
+    );
+    rejects(
+        r#"{"numerics": {"duration_min": 8.2e-320}}"#,
+        "numerics.duration_min",
+        "must be >= 1e-6 s",
+    );
+}

@@ -1,3 +1,6 @@
+// The schema's angle bounds are ±π/2 written out (utoipa's attributes take literals), which
+// clippy takes for an approximation of FRAC_PI_2; tests/spec_ranges.rs checks they are exact.
+#![allow(clippy::approx_constant)]
 //! The wire format of API.md: request and response types, their OpenAPI schemas, and the
 //! conversions to and from the solver's types. The paper's defaults live here ("defaults at the
 //! edge"): every request field is optional and what is left out takes the paper's value.

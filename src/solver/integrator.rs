@@ -214,7 +214,7 @@ pub fn integrate<S, const N: usize>(
 where
     S: System<N>,
 {
-    if !(t_end > t0) {
+    if t_end.is_nan() || t_end <= t0 {
         // Nothing to integrate (validated inputs never ask for this; a caller might).
         return Ok(Finish {
             t: t0,
