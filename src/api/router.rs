@@ -50,7 +50,9 @@ impl Default for ServiceConfig {
     fn default() -> Self {
         ServiceConfig {
             cache_bytes: 256 << 20,
-            concurrency: std::thread::available_parallelism().map_or(2, |n| n.get()) * 2,
+            // Four solver runs per core: a solve is about 0.1 ms, so with fewer the cores idle
+            // between hand-offs (BENCHMARKS.md: 4,587 solves/s at 4 on two cores, 5,753 at 8).
+            concurrency: std::thread::available_parallelism().map_or(2, |n| n.get()) * 4,
             deadline: Duration::from_secs(10),
             body_limit: DEFAULT_BODY_LIMIT,
             cors_origins: Vec::new(),

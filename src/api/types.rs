@@ -581,6 +581,9 @@ fn instant_values(i: &Instant) -> [f64; 22] {
 impl From<&[Instant]> for TrajectoryDto {
     fn from(instants: &[Instant]) -> Self {
         let mut t = TrajectoryDto::default();
+        for column in t.columns_mut() {
+            column.reserve_exact(instants.len());
+        }
         for i in instants {
             t.push(i);
         }
