@@ -1,7 +1,9 @@
 //! The real binary over a real socket: `double-support --bind 127.0.0.1:0` serves, prints the
 //! address it bound, answers HTTP, and exits 0 on SIGTERM.
 
-use std::io::{BufRead, BufReader, Read, Write};
+mod common;
+
+use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
 
@@ -12,23 +14,8 @@ struct Server {
 
 impl Server {
     fn start() -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_double-support"))
-            .args(["--bind", "127.0.0.1:0", "--log-format", "json"])
-            .env("RUST_LOG", "warn")
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::inherit())
-            .spawn()
-            .expect("the binary starts");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .expect("the binary prints its address");
-        let address = line
-            .trim()
-            .strip_prefix("listening on http://")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-            .to_string();
+        let (child, address) =
+            common::spawn_server(&["--log-format", "json"], "warn", Stdio::inherit());
         Server { child, address }
     }
 

@@ -3,7 +3,9 @@
 //! clients (memory bounded by the cache, health answering throughout), SIGTERM under load, and
 //! byte-identical answers across processes.
 
-use std::io::{BufRead, BufReader, Read, Write};
+mod common;
+
+use std::io::{Read, Write};
 use std::net::TcpStream;
 use std::process::{Child, Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -18,24 +20,9 @@ struct Server {
 
 impl Server {
     fn start(args: &[&str]) -> Server {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_double-support"))
-            .args(["--bind", "127.0.0.1:0", "--log-format", "json"])
-            .args(args)
-            .env("RUST_LOG", "error")
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("the binary starts");
-        let mut line = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut line)
-            .expect("the binary prints its address");
-        let address = line
-            .trim()
-            .strip_prefix("listening on http://")
-            .unwrap_or_else(|| panic!("unexpected first line {line:?}"))
-            .to_string();
+        let mut all = vec!["--log-format", "json"];
+        all.extend_from_slice(args);
+        let (child, address) = common::spawn_server(&all, "error", Stdio::null());
         Server { child, address }
     }
 
