@@ -12,7 +12,8 @@ if ! python3 -c 'import schemathesis, sys; sys.exit(int(schemathesis.__version__
   python3 -m pip install --quiet --disable-pip-version-check 'schemathesis>=4,<5'
 fi
 
-cargo build --locked --release --bin double-support
+# The same build command as the Dockerfile.
+cargo build --release --locked --bin double-support
 log="$(mktemp)"
 out="$(mktemp)"
 ./target/release/double-support --bind 127.0.0.1:0 --log-format json >"$out" 2>"$log" &
