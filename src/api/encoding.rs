@@ -10,22 +10,31 @@ use super::cache::Encoding;
 /// Bodies shorter than this are sent as they are.
 pub const MIN_COMPRESSED_LEN: usize = 256;
 
+/// The items of an `Accept`-style list with their quality values (RFC 9110 §12.4.2), in the
+/// client's order: `"text/csv;q=0.5, */*"` gives `("text/csv", 0.5)`, `("*/*", 1.0)`. Names are
+/// lower-cased; a missing or unreadable `q` is 1.
+pub fn weighted(list: &str) -> impl Iterator<Item = (String, f32)> + '_ {
+    list.split(',').map(|item| {
+        let mut parts = item.split(';');
+        let name = parts.next().unwrap_or("").trim().to_ascii_lowercase();
+        let q = parts
+            .filter_map(|p| {
+                p.trim()
+                    .strip_prefix("q=")
+                    .and_then(|q| q.parse::<f32>().ok())
+            })
+            .next()
+            .unwrap_or(1.0);
+        (name, q)
+    })
+}
+
 /// The coding to send: brotli if accepted, else gzip, else identity (`q=0` refuses one).
 pub fn negotiate(headers: &HeaderMap) -> Encoding {
     let mut best = Encoding::Identity;
     for value in headers.get_all(header::ACCEPT_ENCODING) {
         let Ok(value) = value.to_str() else { continue };
-        for coding in value.split(',') {
-            let mut parts = coding.split(';');
-            let name = parts.next().unwrap_or("").trim().to_ascii_lowercase();
-            let q = parts
-                .filter_map(|p| {
-                    p.trim()
-                        .strip_prefix("q=")
-                        .and_then(|q| q.parse::<f32>().ok())
-                })
-                .next()
-                .unwrap_or(1.0);
+        for (name, q) in weighted(value) {
             if q <= 0.0 {
                 continue;
             }

@@ -126,22 +126,7 @@ pub fn negotiate(headers: &HeaderMap, csv: bool) -> Result<Format, ApiError> {
     if accept.trim().is_empty() {
         return Ok(Format::Json);
     }
-    let mut ranges: Vec<(String, f32)> = accept
-        .split(',')
-        .map(|range| {
-            let mut parts = range.split(';');
-            let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
-            let q = parts
-                .filter_map(|p| {
-                    p.trim()
-                        .strip_prefix("q=")
-                        .and_then(|q| q.parse::<f32>().ok())
-                })
-                .next()
-                .unwrap_or(1.0);
-            (media, q)
-        })
-        .collect();
+    let mut ranges: Vec<(String, f32)> = super::encoding::weighted(accept).collect();
     ranges.sort_by(|a, b| b.1.total_cmp(&a.1));
     for (media, q) in ranges {
         if q <= 0.0 {
