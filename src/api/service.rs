@@ -26,18 +26,25 @@ pub trait Prepared: Send + Sync + 'static {
     fn run(&self) -> Result<Self::Response, ApiError>;
 }
 
-impl Prepared for PreparedSolve {
-    type Response = SolveResponse;
-    fn hash(&self) -> &str {
-        &self.hash
-    }
-    fn set_deadline(&mut self, deadline: Deadline) {
-        self.numerics.deadline = deadline;
-    }
-    fn run(&self) -> Result<SolveResponse, ApiError> {
-        run_solve(self)
-    }
+/// `Prepared` for a request type with `hash` and `numerics` fields and its run function.
+macro_rules! prepared {
+    ($prepared:ty, $response:ty, $run:ident) => {
+        impl Prepared for $prepared {
+            type Response = $response;
+            fn hash(&self) -> &str {
+                &self.hash
+            }
+            fn set_deadline(&mut self, deadline: Deadline) {
+                self.numerics.deadline = deadline;
+            }
+            fn run(&self) -> Result<$response, ApiError> {
+                $run(self)
+            }
+        }
+    };
 }
+
+prepared!(PreparedSolve, SolveResponse, run_solve);
 
 /// Limits on the size of one request's work.
 pub mod limits {
@@ -204,13 +211,17 @@ pub fn meta(request_hash: String) -> MetaDto {
     }
 }
 
-/// Validates `params` and `numerics`, collecting every problem of both.
+/// Validates `params` and `numerics`, collecting every problem of both; the parameters' fields
+/// are named under `params_key` (`params` for `/solve`, `base` for sweeps and portraits).
 pub fn validate_inputs(
     params: &solver::ParamsInput,
     numerics: &solver::NumericsInput,
+    params_key: &str,
     errors: &mut ValidationErrors,
 ) -> Option<(Params, Numerics)> {
-    let p = Params::parse(params).map_err(|e| errors.0.extend(e.0)).ok();
+    let p = Params::parse(params)
+        .map_err(|e| errors.0.extend(rebase(e, params_key).0))
+        .ok();
     let n = Numerics::parse(numerics)
         .map_err(|e| errors.0.extend(e.0))
         .ok();
@@ -249,6 +260,7 @@ pub fn prepare_solve(body: &[u8]) -> Result<PreparedSolve, ApiError> {
     let inputs = validate_inputs(
         &request.params.resolve(),
         &request.numerics.resolve(),
+        "params",
         &mut errors,
     );
     let samples = request.samples.unwrap_or(DEFAULT_SAMPLES);
@@ -317,7 +329,8 @@ pub fn run_solve(prepared: &PreparedSolve) -> Result<SolveResponse, ApiError> {
     }
 }
 
-/// Moves `params.` field names under another request key (`base.` for sweeps and portraits).
+/// Moves `params.` field names under `prefix` (`base.` for sweeps and portraits; `params` leaves
+/// them as they are).
 fn rebase(errors: ValidationErrors, prefix: &str) -> ValidationErrors {
     ValidationErrors(
         errors
@@ -356,17 +369,9 @@ pub fn prepare_sweep(body: &[u8]) -> Result<PreparedSweep, ApiError> {
     let request: SweepRequest = decode(body)?;
     let base = request.base.resolve();
     let mut errors = ValidationErrors::default();
-    let numerics = match Numerics::parse(&request.numerics.resolve()) {
-        Ok(n) => Some(n),
-        Err(e) => {
-            errors.0.extend(e.0);
-            None
-        }
-    };
     // The base must be valid in itself (a point may still fail, and says why).
-    if let Err(e) = Params::parse(&base) {
-        errors.0.extend(rebase(e, "base").0);
-    }
+    let numerics = validate_inputs(&base, &request.numerics.resolve(), "base", &mut errors)
+        .map(|(_, numerics)| numerics);
     if request.vary.is_empty() || request.vary.len() > 2 {
         errors.push(
             "vary",
@@ -553,18 +558,7 @@ pub fn run_sweep(prepared: &PreparedSweep) -> Result<SweepResponse, ApiError> {
     })
 }
 
-impl Prepared for PreparedSweep {
-    type Response = SweepResponse;
-    fn hash(&self) -> &str {
-        &self.hash
-    }
-    fn set_deadline(&mut self, deadline: Deadline) {
-        self.numerics.deadline = deadline;
-    }
-    fn run(&self) -> Result<SweepResponse, ApiError> {
-        run_sweep(self)
-    }
-}
+prepared!(PreparedSweep, SweepResponse, run_sweep);
 
 /// A validated `/phase-plane` request.
 #[derive(Debug, Clone, PartialEq)]
@@ -588,20 +582,12 @@ pub fn prepare_phase_plane(body: &[u8]) -> Result<PreparedPhasePlane, ApiError> 
     use solver::phase_plane::{Forcing, Grid, PortraitSpec};
     let request: PhasePlaneRequest = decode(body)?;
     let mut errors = ValidationErrors::default();
-    let params = match Params::parse(&request.base.resolve()) {
-        Ok(p) => Some(p),
-        Err(e) => {
-            errors.0.extend(rebase(e, "base").0);
-            None
-        }
-    };
-    let numerics = match Numerics::parse(&request.numerics.resolve()) {
-        Ok(n) => Some(n),
-        Err(e) => {
-            errors.0.extend(e.0);
-            None
-        }
-    };
+    let inputs = validate_inputs(
+        &request.base.resolve(),
+        &request.numerics.resolve(),
+        "base",
+        &mut errors,
+    );
     let fall_angle = request.fall_angle.unwrap_or(1.4);
     if !(fall_angle.is_finite() && fall_angle > 0.0 && fall_angle < std::f64::consts::FRAC_PI_2) {
         errors.push(
@@ -686,8 +672,8 @@ pub fn prepare_phase_plane(body: &[u8]) -> Result<PreparedPhasePlane, ApiError> 
         );
     }
     let forcing = request.forcing.unwrap_or(ForcingDto::Ramp);
-    let (params, numerics) = match (params, numerics) {
-        (Some(p), Some(n)) if errors.0.is_empty() => (p, n),
+    let (params, numerics) = match inputs {
+        Some(pair) if errors.0.is_empty() => pair,
         _ => return Err(errors.into()),
     };
     let canonical = PhasePlaneRequest {
@@ -803,15 +789,4 @@ pub fn run_phase_plane(prepared: &PreparedPhasePlane) -> Result<PhasePlaneRespon
     })
 }
 
-impl Prepared for PreparedPhasePlane {
-    type Response = PhasePlaneResponse;
-    fn hash(&self) -> &str {
-        &self.hash
-    }
-    fn set_deadline(&mut self, deadline: Deadline) {
-        self.numerics.deadline = deadline;
-    }
-    fn run(&self) -> Result<PhasePlaneResponse, ApiError> {
-        run_phase_plane(self)
-    }
-}
+prepared!(PreparedPhasePlane, PhasePlaneResponse, run_phase_plane);
