@@ -4,13 +4,14 @@
 //! solver's work → the response). Shared by them: [`inputs`] (the `params` and `numerics` every
 //! request carries), [`solution`] (the wire form of one solved DSP), [`limits`] (the table of
 //! count and phase-plane limits), [`units`] (the table of the answers' units), [`warnings`] (the
-//! wire form of the solver's warnings), [`decode`], [`csv`] and [`error`] (the one error type and
+//! wire form of the solver's warnings), [`decode`], [`csv`], [`arrow`] and [`error`] (the one error type and
 //! its problem document).
 //!
 //! Nothing here knows about axum, tokio or HTTP beyond a status number: serde and utoipa only.
 //! The HTTP layer (`crate::http`) and the command line both drive an [`Endpoint`], so they give
 //! the same bytes.
 
+pub mod arrow;
 pub mod csv;
 pub mod decode;
 pub mod error;
@@ -51,6 +52,9 @@ pub trait Endpoint: Sized + Send + Sync + 'static {
     /// each endpoint says which, and `Accept: text/csv` is negotiated from this very value, so a
     /// CSV answer without a CSV form cannot be produced.
     const CSV: Option<fn(&Self::Response) -> String>;
+    /// The Arrow IPC stream form of a response ([`arrow`]), or `None`: like [`Endpoint::CSV`],
+    /// no default, and `Accept: application/vnd.apache.arrow.stream` is negotiated from it.
+    const ARROW: Option<arrow::Form<Self::Response>>;
     /// Decodes and validates a body: 400 for malformed JSON, 422 naming every bad field.
     fn prepare(body: &[u8]) -> Result<Self, ApiError>;
     /// SHA-256 of the canonical request (every default written out), hex: the cache key and

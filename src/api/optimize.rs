@@ -294,6 +294,7 @@ impl Endpoint for PreparedOptimize {
     const ROUTE: &'static str = "/optimize";
     type Response = OptimizeResponse;
     const CSV: Option<fn(&OptimizeResponse) -> String> = None;
+    const ARROW: Option<super::arrow::Form<OptimizeResponse>> = None;
 
     /// An optimisation keeps its path and the best solution's trajectory of `samples`.
     fn cost(&self) -> Cost {

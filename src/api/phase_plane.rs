@@ -263,6 +263,7 @@ impl Endpoint for PreparedPhasePlane {
     const ROUTE: &'static str = "/phase-plane";
     type Response = PhasePlaneResponse;
     const CSV: Option<fn(&PhasePlaneResponse) -> String> = Some(csv);
+    const ARROW: Option<super::arrow::Form<PhasePlaneResponse>> = Some(super::arrow::phase_plane);
 
     fn prepare(body: &[u8]) -> Result<Self, ApiError> {
         let request: PhasePlaneRequest = decode(body)?;

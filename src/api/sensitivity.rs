@@ -272,6 +272,7 @@ impl Endpoint for PreparedSensitivity {
     const ROUTE: &'static str = "/sensitivity";
     type Response = SensitivityResponse;
     const CSV: Option<fn(&SensitivityResponse) -> String> = Some(csv);
+    const ARROW: Option<super::arrow::Form<SensitivityResponse>> = None;
 
     /// A Sobol study holds its outputs for every solve (at most 300,000 solves of a few numbers)
     /// and its bootstrap: at most about 32 MiB, the figure used whatever the request.

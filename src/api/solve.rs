@@ -252,6 +252,7 @@ impl Endpoint for PreparedSolve {
     const ROUTE: &'static str = "/solve";
     type Response = SolveResponse;
     const CSV: Option<fn(&SolveResponse) -> String> = Some(csv);
+    const ARROW: Option<super::arrow::Form<SolveResponse>> = Some(super::arrow::solve);
 
     /// A solve is one solution, built whole (10,001 samples at most: about 9 MB).
     fn cost(&self) -> Cost {

@@ -209,6 +209,7 @@ impl Endpoint for PreparedSweep {
     const ROUTE: &'static str = "/sweep";
     type Response = SweepResponse;
     const CSV: Option<fn(&SweepResponse) -> String> = Some(csv);
+    const ARROW: Option<super::arrow::Form<SweepResponse>> = Some(super::arrow::sweep);
 
     fn prepare(body: &[u8]) -> Result<Self, ApiError> {
         let request: SweepRequest = decode(body)?;
@@ -673,7 +674,7 @@ pub const POINT_COLUMNS: [&str; 45] = [
 
 /// The names of the value columns: the axes, or for a list the parameters any point gives, in
 /// the table's order.
-fn value_names(sweep: &SweepResponse) -> Vec<String> {
+pub(super) fn value_names(sweep: &SweepResponse) -> Vec<String> {
     if !sweep.axes.is_empty() {
         return sweep.axes.iter().map(|a| a.parameter.clone()).collect();
     }

@@ -2,7 +2,8 @@
 //! the pipeline (`pipeline::answer`) documented for the OpenAPI spec. The error responses they
 //! share are written once, in [`ComputeErrors`].
 //!
-//! Each 200 declares JSON alone. Each endpoint also answers `Accept: text/csv` (the operation's
+//! Each 200 declares JSON alone. The endpoints also answer `Accept: text/csv` and `/solve`,
+//! `/sweep` and `/phase-plane` `Accept: application/vnd.apache.arrow.stream` (the operation's
 //! description says so), but a 200 declaring two media types makes generated clients
 //! type the answer as `string | object`; ARCHITECTURE.md says why the CSV is described rather than
 //! declared.
@@ -109,7 +110,10 @@ impl utoipa::IntoResponses for ComputeErrors {
     description = "Solves one double-support phase: the duration, summary figures, constraint checks and the sampled trajectory, \
                    the `warnings` about inputs that are probably not what was meant, and the complete `inputs` (post them back for this very answer). \
                    Send `Accept: text/csv` for the trajectory as CSV instead (`text/csv; charset=utf-8`): one `# warning <code> (<field>): <message>` \
-                   comment line per warning (none without), a header row of the `Trajectory` field names, then one row per sample; its ETag ends in `-csv`.",
+                   comment line per warning (none without), a header row of the `Trajectory` field names, then one row per sample; its ETag ends in `-csv`. \
+                   Send `Accept: application/vnd.apache.arrow.stream` for the same table as an Apache Arrow IPC stream (its ETag ends in `-arrow`): \
+                   one record batch, the `Trajectory` columns as float64, each field's metadata `unit` its unit; the schema's metadata holds \
+                   every other member of the answer (`duration`, `summary`, `constraints`, `warnings`, `inputs`, `units`, …) by its name, as JSON text.",
     request_body(
         content = Option<SolveRequest>,
         content_type = "application/json",
@@ -123,7 +127,7 @@ impl utoipa::IntoResponses for ComputeErrors {
         (status = 200, description = "The DSP: duration (s), summary figures, constraints, the sampled trajectory and the unit of each quantity",
             body = SolveResponse, content_type = "application/json",
             headers(
-                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request, with `-csv` for CSV and `-gzip` or `-br` for a compressed body"),
+                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request, with `-csv` for CSV, `-arrow` for Arrow and `-gzip` or `-br` for a compressed body"),
                 ("x-cache" = String, description = "`hit` or `miss`"),
                 ("cache-control" = String, description = "`public, max-age=31536000, immutable`")
             ),
@@ -160,7 +164,11 @@ pub async fn solve(
                    the points give), `status`, every field of a point by its JSON path (`summary.work.rear.positive`, \
                    `constraints.friction.max_ratio`, …), `warnings` (the point's codes) and `error`. With `include_trajectories: true` the CSV \
                    is the trajectories in long format instead: `point`, the values, `status`, `error` and the `Trajectory` columns, one row per \
-                   sample (one row with empty trajectory cells for a point without a DSP).",
+                   sample (one row with empty trajectory cells for a point without a DSP). \
+                   Send `Accept: application/vnd.apache.arrow.stream` for the same table as an Apache Arrow IPC stream (its ETag ends in `-arrow`): \
+                   one record batch with the CSV's columns, numbers as float64 (null where a point has no DSP), `point` int64, `ok` and `feasible` \
+                   bool, names utf8, each field's metadata `unit` its unit; the schema's metadata holds `axes`, `shape`, `units`, `warnings`, \
+                   `inputs` and `meta` as JSON text.",
     request_body(
         content = Option<SweepRequest>,
         content_type = "application/json",
@@ -174,7 +182,7 @@ pub async fn solve(
         (status = 200, description = "One point per grid point, in order: its values, `status` (`ok` or `no_solution`), duration (s), summary and constraints, or `error`; the unit of each quantity",
             body = SweepResponse, content_type = "application/json",
             headers(
-                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request, with `-csv` for CSV and `-gzip` or `-br` for a compressed body"),
+                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request, with `-csv` for CSV, `-arrow` for Arrow and `-gzip` or `-br` for a compressed body"),
                 ("x-cache" = String, description = "`hit` or `miss`"),
                 ("cache-control" = String, description = "`public, max-age=31536000, immutable`")
             ),
@@ -211,7 +219,11 @@ pub async fn sweep(
     description = "The phase portrait of the rear leg: trajectories from a grid of start states with their outcomes, the vector field, nullclines and equilibria. \
                    Send `Accept: text/csv` for the trajectories in long format instead (`text/csv; charset=utf-8`, its ETag ends in `-csv`): one \
                    `# warning …` comment line per warning, then a header row `trajectory,theta_start,theta_dot_start,outcome,end_time,acceleration_sign_changes,t,theta,theta_dot` \
-                   and one row per sample, `theta` outermost; the target, field, nullclines and equilibria are in the JSON only.",
+                   and one row per sample, `theta` outermost; the target, field, nullclines and equilibria are in the JSON only. \
+                   Send `Accept: application/vnd.apache.arrow.stream` for the same table as an Apache Arrow IPC stream (its ETag ends in `-arrow`): \
+                   one record batch, numbers float64, `trajectory` and `acceleration_sign_changes` int64, `outcome` utf8, each field's metadata `unit` \
+                   its unit; the schema's metadata holds the rest of the answer (`theta_target`, `vector_field`, `nullclines`, `equilibria`, \
+                   `units`, `warnings`, `inputs`, `meta`) as JSON text.",
     request_body(
         content = Option<PhasePlaneRequest>,
         content_type = "application/json",
@@ -225,7 +237,7 @@ pub async fn sweep(
         (status = 200, description = "Trajectories with outcomes `reaches_target`, `turns_back`, `falls` or `horizon`; the vector field, nullclines and equilibria; the unit of each quantity",
             body = PhasePlaneResponse, content_type = "application/json",
             headers(
-                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request, with `-csv` for CSV and `-gzip` or `-br` for a compressed body"),
+                ("etag" = String, description = "Strong ETag: the quoted SHA-256 of the canonical request, with `-csv` for CSV, `-arrow` for Arrow and `-gzip` or `-br` for a compressed body"),
                 ("x-cache" = String, description = "`hit` or `miss`"),
                 ("cache-control" = String, description = "`public, max-age=31536000, immutable`")
             ),
@@ -264,7 +276,7 @@ pub async fn phase_plane(
                    with 95 % bootstrap intervals over uniform or truncated-normal inputs; rows of the design with a point \
                    without a DSP are left out and counted. Send `Accept: text/csv` for one row per input × output instead \
                    (`text/csv; charset=utf-8`; local: `input,output,input_value,output_value,derivative,error,derivative_unit,elasticity,elasticity_error,derivation`, \
-                   sobol: `input,output,first,first_low,first_high,total,total_low,total_high`); its ETag ends in `-csv`.",
+                   sobol: `input,output,first,first_low,first_high,total,total_low,total_high`); its ETag ends in `-csv`. No Arrow form (406).",
     request_body(
         content = Option<SensitivityRequest>,
         content_type = "application/json",
@@ -312,7 +324,7 @@ pub async fn sensitivity(
                    (unilateral contact and friction), `periodic` (`|V_f - V_i| <= tolerance`) and output bounds, with COBYLA \
                    from several starts. The answer holds the optimum inputs, the objective, every constraint's value and margin, \
                    iterations, solves, why it stopped, the path and the `/solve` answer at the optimum; an infeasible problem says \
-                   which constraint could not be met and how close it came. JSON only.",
+                   which constraint could not be met and how close it came. JSON only (CSV and Arrow: 406).",
     request_body(
         content = OptimizeRequest,
         content_type = "application/json",

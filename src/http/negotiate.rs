@@ -1,10 +1,11 @@
 //! Content negotiation: the request's `Content-Type` (JSON only), the representation from
-//! `Accept` (JSON, or CSV where the endpoint has a CSV form) and the content coding from
+//! `Accept` (JSON, or CSV and Arrow where the endpoint has those forms) and the content coding from
 //! `Accept-Encoding`, all with one parser of quality-value lists (RFC 9110 §12.4.2).
 
 use axum::http::{HeaderMap, header};
 
 use crate::api::ApiError;
+use crate::api::arrow;
 
 /// The representation of a response body.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -16,6 +17,8 @@ pub enum Format {
     /// `application/x-ndjson`: one line of everything but the items, then one item per line
     /// (sweep points, portrait trajectories), always streamed.
     Ndjson,
+    /// `application/vnd.apache.arrow.stream`: an Arrow IPC stream.
+    Arrow,
 }
 
 impl Format {
@@ -25,6 +28,7 @@ impl Format {
             Format::Json => "application/json",
             Format::Csv => "text/csv; charset=utf-8",
             Format::Ndjson => "application/x-ndjson",
+            Format::Arrow => arrow::MEDIA_TYPE,
         }
     }
 }
@@ -39,6 +43,8 @@ pub enum Representation<R> {
     Csv(fn(&R) -> String),
     /// NDJSON, written by the endpoint as it computes.
     Ndjson,
+    /// The endpoint's Arrow IPC stream form.
+    Arrow(arrow::Form<R>),
 }
 
 impl<R> Clone for Representation<R> {
@@ -56,6 +62,7 @@ impl<R> Representation<R> {
             Representation::Json => Format::Json,
             Representation::Csv(_) => Format::Csv,
             Representation::Ndjson => Format::Ndjson,
+            Representation::Arrow(_) => Format::Arrow,
         }
     }
 }
@@ -101,14 +108,18 @@ pub fn is_json(headers: &HeaderMap) -> bool {
 }
 
 /// Picks the representation from `Accept` (RFC 9110 §12.5.1), offering CSV only when `csv` is
-/// the endpoint's CSV form. Each representation takes the quality of the most specific range
-/// that matches it (`application/json`, then `application/*`, then `*/*`; `text/csv`, `text/*`,
-/// `*/*`), so `application/json;q=0, */*` refuses JSON; the highest quality above 0 wins, and a
-/// tie goes to the one whose range the client listed first, JSON if that range is the same
-/// (`*/*`). No `Accept` means JSON; nothing acceptable is a 406.
+/// the endpoint's CSV form and Arrow only when `arrow` is its Arrow form. Each representation
+/// takes the quality of the most specific range that matches it (`application/json`, then
+/// `application/*`, then `*/*`; `text/csv`, `text/*`, `*/*`;
+/// `application/vnd.apache.arrow.stream`, `application/*`, `*/*`), so
+/// `application/json;q=0, */*` refuses JSON; the highest quality above 0 wins, and a tie goes to
+/// the one whose range the client listed first, then to JSON, CSV, Arrow in that order if that
+/// range is the same (`*/*`, `application/*`). No `Accept` means JSON; nothing acceptable is a
+/// 406.
 pub fn representation<R>(
     headers: &HeaderMap,
     csv: Option<fn(&R) -> String>,
+    arrow: Option<arrow::Form<R>>,
     ndjson: bool,
 ) -> Result<Representation<R>, ApiError> {
     let accept: Vec<&str> = headers
@@ -136,18 +147,33 @@ pub fn representation<R>(
             }
         }
     }
-    let json = preference(&ranges, "application", "json");
-    let csv_preference = csv.map(|f| (f, preference(&ranges, "text", "csv")));
-    match (json, csv_preference) {
-        (Some((q, at)), Some((f, Some((q_csv, at_csv)))))
-            if q_csv > q || (q_csv == q && at_csv < at) =>
-        {
-            Ok(Representation::Csv(f))
+    // The candidates in the order that breaks a tie within one range.
+    let candidates = [
+        (
+            Some(Representation::Json),
+            preference(&ranges, "application", "json"),
+        ),
+        (
+            csv.map(Representation::Csv),
+            preference(&ranges, "text", "csv"),
+        ),
+        (
+            arrow.map(Representation::Arrow),
+            preference(&ranges, "application", "vnd.apache.arrow.stream"),
+        ),
+    ];
+    let mut best: Option<(Representation<R>, f32, usize)> = None;
+    for (offered, wanted) in candidates {
+        if let (Some(representation), Some((q, at))) = (offered, wanted) {
+            let better =
+                best.is_none_or(|(_, q_best, at_best)| q > q_best || (q == q_best && at < at_best));
+            if better {
+                best = Some((representation, q, at));
+            }
         }
-        (Some(_), _) => Ok(Representation::Json),
-        (None, Some((f, Some(_)))) => Ok(Representation::Csv(f)),
-        _ => Err(ApiError::NotAcceptable),
     }
+    best.map(|(representation, _, _)| representation)
+        .ok_or(ApiError::NotAcceptable)
 }
 
 /// The quality the client gives `kind/sub` and the position of the range it comes from: the most
@@ -316,9 +342,13 @@ mod tests {
         String::new()
     }
 
+    fn arrow_form(_: ()) -> Result<Vec<u8>, ApiError> {
+        Ok(Vec::new())
+    }
+
     fn chosen(value: &str, csv: bool) -> Option<Format> {
         let csv = csv.then_some(csv_form as fn(&()) -> String);
-        representation(&accept(value), csv, true)
+        representation(&accept(value), csv, None, true)
             .ok()
             .map(Representation::format)
     }
@@ -391,6 +421,60 @@ mod tests {
         assert_eq!(
             chosen("text/csv;q=7, application/json", true),
             Some(Format::Csv)
+        );
+    }
+
+    fn chosen_with_arrow(value: &str, arrow: bool) -> Option<Format> {
+        let csv = Some(csv_form as fn(&()) -> String);
+        let arrow = arrow.then_some(arrow_form as arrow::Form<()>);
+        representation(&accept(value), csv, arrow, true)
+            .ok()
+            .map(Representation::format)
+    }
+
+    #[test]
+    fn arrow_is_chosen_by_its_name_or_a_higher_quality_and_refused_without_a_form() {
+        let stream = "application/vnd.apache.arrow.stream";
+        assert_eq!(chosen_with_arrow(stream, true), Some(Format::Arrow));
+        assert_eq!(chosen_with_arrow(stream, false), None);
+        assert_eq!(
+            chosen_with_arrow(&format!("{stream};q=0.5, application/json"), true),
+            Some(Format::Json)
+        );
+        assert_eq!(
+            chosen_with_arrow(&format!("{stream}, application/json"), true),
+            Some(Format::Arrow)
+        );
+        assert_eq!(
+            chosen_with_arrow(&format!("text/csv;q=0.8, {stream};q=0.9"), true),
+            Some(Format::Arrow)
+        );
+        assert_eq!(
+            chosen_with_arrow(&format!("{stream};q=0.8, text/csv;q=0.9"), true),
+            Some(Format::Csv)
+        );
+        assert_eq!(
+            chosen_with_arrow(&format!("{stream};q=0, */*"), true),
+            Some(Format::Json)
+        );
+        assert_eq!(
+            chosen_with_arrow(&format!("{stream};q=0, application/*"), true),
+            Some(Format::Json)
+        );
+        assert_eq!(
+            chosen_with_arrow(&format!("application/json;q=0, {stream};Q=0.3"), true),
+            Some(Format::Arrow)
+        );
+        // A wildcard never picks Arrow over JSON: within one range JSON comes first.
+        assert_eq!(chosen_with_arrow("*/*", true), Some(Format::Json));
+        assert_eq!(chosen_with_arrow("application/*", true), Some(Format::Json));
+        assert_eq!(
+            chosen_with_arrow("application/json;q=0, application/*", true),
+            Some(Format::Arrow)
+        );
+        assert_eq!(
+            chosen_with_arrow("application/vnd.apache.arrow.file", true),
+            None
         );
     }
 

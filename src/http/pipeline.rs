@@ -32,6 +32,7 @@ pub fn tag_of(hash: &str, format: Format) -> String {
         Format::Json => hash.to_string(),
         Format::Csv => format!("{hash}-csv"),
         Format::Ndjson => format!("{hash}-ndjson"),
+        Format::Arrow => format!("{hash}-arrow"),
     }
 }
 
@@ -71,7 +72,7 @@ async fn answer_inner<E: Endpoint>(
     if !negotiate::is_json(headers) {
         return Err(ApiError::UnsupportedMediaType);
     }
-    let representation = negotiate::representation(headers, E::CSV, E::NDJSON)?;
+    let representation = negotiate::representation(headers, E::CSV, E::ARROW, E::NDJSON)?;
     let format = representation.format();
     let body = body.map_err(|r| body_error(&r, state.config().body_limit))?;
     let prepared = E::prepare(&body)?;
@@ -300,6 +301,7 @@ async fn compute<E: Endpoint>(
                 prepared.write(deadline, false, &mut body).map(|()| body)
             }
             Representation::Csv(csv) => prepared.run(deadline).map(|r| csv(&r).into_bytes()),
+            Representation::Arrow(arrow) => prepared.run(deadline).and_then(arrow),
             Representation::Ndjson => unreachable!("NDJSON is streamed, not cached"),
         };
         metrics.observe_solver(E::ROUTE, started.elapsed());

@@ -478,6 +478,7 @@ impl Endpoint for Panicking {
     const ROUTE: &'static str = "/panic";
     type Response = Value;
     const CSV: Option<fn(&Value) -> String> = None;
+    const ARROW: Option<double_support::api::arrow::Form<Value>> = None;
     fn prepare(_body: &[u8]) -> Result<Self, ApiError> {
         Ok(Panicking {
             hash: "panicking".into(),

@@ -1,6 +1,7 @@
 //! The service's integration tests: one binary (so axum and the service link once), a module per
 //! concern. Tests that need only the solver live in the solver crate (`solver/tests/it/`).
 
+mod arrow;
 mod browser;
 mod cli;
 mod common;
