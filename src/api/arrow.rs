@@ -527,6 +527,39 @@ mod tests {
     }
 
     #[test]
+    fn the_same_request_gives_the_same_bytes() {
+        // Metadata is kept in key order, so two computations write the very same stream.
+        let body: &[u8] = br#"{"samples": 5}"#;
+        let once = solve(
+            PreparedSolve::prepare(body)
+                .unwrap()
+                .run(Deadline::default())
+                .unwrap(),
+        );
+        let again = solve(
+            PreparedSolve::prepare(body)
+                .unwrap()
+                .run(Deadline::default())
+                .unwrap(),
+        );
+        assert_eq!(once.unwrap(), again.unwrap());
+        let body: &[u8] = br#"{"vary": [{"parameter": "mass", "values": [70, 80]}]}"#;
+        let once = sweep(
+            PreparedSweep::prepare(body)
+                .unwrap()
+                .run(Deadline::default())
+                .unwrap(),
+        );
+        let again = sweep(
+            PreparedSweep::prepare(body)
+                .unwrap()
+                .run(Deadline::default())
+                .unwrap(),
+        );
+        assert_eq!(once.unwrap(), again.unwrap());
+    }
+
+    #[test]
     fn every_point_column_has_the_type_of_its_json_value() {
         let prepared = PreparedSweep::prepare(
             br#"{"vary": [{"parameter": "foot_separation", "values": [0.8]}]}"#,

@@ -499,3 +499,29 @@ async fn errors_asked_for_as_arrow_are_problem_json() {
     assert_eq!(malformed.status, StatusCode::BAD_REQUEST);
     assert_eq!(malformed.header("content-type"), "application/problem+json");
 }
+
+#[tokio::test]
+async fn an_arrow_answer_is_built_whole_within_the_memory_budget() {
+    let app = router(AppState::new(ServiceConfig {
+        memory_budget: 1 << 20,
+        ..ServiceConfig::default()
+    }));
+    // Two trajectories of 1,001 samples: more than the budget of 1 MiB when built whole.
+    let body = r#"{"vary": [{"parameter": "mass", "values": [70, 80]}],
+                   "include_trajectories": true, "samples": 1001}"#;
+    let refused = post(&app, "/sweep", Some(ARROW), body).await;
+    assert_eq!(refused.status, StatusCode::UNPROCESSABLE_ENTITY);
+    assert_eq!(refused.header("content-type"), "application/problem+json");
+    assert_eq!(
+        refused.json()["type"],
+        "urn:double-support:problem:over-budget"
+    );
+    let small = post(
+        &app,
+        "/sweep",
+        Some(ARROW),
+        r#"{"vary": [{"parameter": "mass", "values": [70, 80]}]}"#,
+    )
+    .await;
+    assert_eq!(small.status, StatusCode::OK);
+}
