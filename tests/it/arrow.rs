@@ -525,3 +525,27 @@ async fn an_arrow_answer_is_built_whole_within_the_memory_budget() {
     .await;
     assert_eq!(small.status, StatusCode::OK);
 }
+
+#[test]
+fn the_spec_describes_the_arrow_form_without_declaring_it() {
+    let spec: Value = serde_json::from_str(double_support::http::openapi::spec_json()).unwrap();
+    for path in ["/solve", "/sweep", "/phase-plane"] {
+        let operation = &spec["paths"][path]["post"];
+        let description = operation["description"].as_str().unwrap();
+        assert!(description.contains(ARROW), "{path}");
+        assert!(description.contains("`-arrow`"), "{path}");
+        // One media type per 200, as for CSV (ARCHITECTURE.md).
+        let content = operation["responses"]["200"]["content"]
+            .as_object()
+            .unwrap();
+        assert_eq!(
+            content.keys().collect::<Vec<_>>(),
+            ["application/json"],
+            "{path}"
+        );
+    }
+    for path in ["/sensitivity", "/optimize"] {
+        let description = spec["paths"][path]["post"]["description"].as_str().unwrap();
+        assert!(description.contains("Arrow"), "{path}");
+    }
+}
