@@ -21,8 +21,8 @@
 use std::collections::HashMap;
 use std::sync::{Arc, LazyLock};
 
-use arrow_array::builder::{Float64Builder, Int64Builder, StringBuilder};
-use arrow_array::{ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray};
+use arrow_array::builder::{BooleanBuilder, Float64Builder, Int64Builder, StringBuilder};
+use arrow_array::{ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_buffer::ScalarBuffer;
 use arrow_ipc::writer::StreamWriter;
 use arrow_schema::{ArrowError, DataType, Field, FieldRef, Schema};
@@ -241,6 +241,40 @@ impl Kind {
     }
 }
 
+/// A column being filled from JSON values, of its [`Kind`].
+enum Column {
+    Number(Float64Builder),
+    Flag(BooleanBuilder),
+    Name(StringBuilder),
+}
+
+impl Column {
+    fn new(kind: Kind, rows: usize) -> Column {
+        match kind {
+            Kind::Number => Column::Number(Float64Builder::with_capacity(rows)),
+            Kind::Flag => Column::Flag(BooleanBuilder::with_capacity(rows)),
+            Kind::Name => Column::Name(StringBuilder::with_capacity(rows, rows * 8)),
+        }
+    }
+
+    /// Appends `value`, or a null where it is missing or not of the column's type.
+    fn push(&mut self, value: Option<&serde_json::Value>) {
+        match self {
+            Column::Number(b) => b.append_option(value.and_then(serde_json::Value::as_f64)),
+            Column::Flag(b) => b.append_option(value.and_then(serde_json::Value::as_bool)),
+            Column::Name(b) => b.append_option(value.and_then(serde_json::Value::as_str)),
+        }
+    }
+
+    fn finish(self) -> ArrayRef {
+        match self {
+            Column::Number(mut b) => Arc::new(b.finish()),
+            Column::Flag(mut b) => Arc::new(b.finish()),
+            Column::Name(mut b) => Arc::new(b.finish()),
+        }
+    }
+}
+
 fn status(point: &SweepPoint) -> &'static str {
     match point.status {
         PointStatus::Ok => "ok",
@@ -307,35 +341,28 @@ pub fn sweep(sweep: SweepResponse) -> Result<Vec<u8>, ApiError> {
         return sweep_trajectories(sweep, &names, metadata);
     }
     let (mut fields, mut columns) = sweep_leading(sweep, &names, |_| 1);
-    let values: Vec<serde_json::Value> = sweep
-        .points
+    // One column builder per field, filled a point at a time: one point's JSON value is held
+    // at once, not the sweep's.
+    let rows = sweep.points.len();
+    let mut builders: Vec<(String, Column)> = POINT_COLUMNS
         .iter()
-        .map(|p| serde_json::to_value(p).map_err(|_| ApiError::Internal))
-        .collect::<Result<_, _>>()?;
-    for path in POINT_COLUMNS {
-        let kind = Kind::of(path);
-        let unit = sweep.units.get(&format!("points.{path}"));
-        fields.push(field(path, kind.data_type(), true, unit));
-        let pointer = format!("/{}", path.replace('.', "/"));
-        let cells = values.iter().map(|v| v.pointer(&pointer));
-        columns.push(match kind {
-            Kind::Number => Arc::new(
-                cells
-                    .map(|c| c.and_then(serde_json::Value::as_f64))
-                    .collect::<Float64Array>(),
-            ),
-            Kind::Flag => Arc::new(
-                cells
-                    .map(|c| c.and_then(serde_json::Value::as_bool))
-                    .collect::<BooleanArray>(),
-            ),
-            Kind::Name => Arc::new(
-                cells
-                    .map(|c| c.and_then(serde_json::Value::as_str))
-                    .collect::<StringArray>(),
-            ),
-        });
+        .map(|path| {
+            let kind = Kind::of(path);
+            let unit = sweep.units.get(&format!("points.{path}"));
+            fields.push(field(path, kind.data_type(), true, unit));
+            (
+                format!("/{}", path.replace('.', "/")),
+                Column::new(kind, rows),
+            )
+        })
+        .collect();
+    for point in &sweep.points {
+        let value = serde_json::to_value(point).map_err(|_| ApiError::Internal)?;
+        for (pointer, column) in &mut builders {
+            column.push(value.pointer(pointer));
+        }
     }
+    columns.extend(builders.into_iter().map(|(_, column)| column.finish()));
     fields.push(field("warnings", DataType::Utf8, false, None));
     columns.push(Arc::new(
         sweep
