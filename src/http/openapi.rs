@@ -436,9 +436,14 @@ fn relations(spec: &mut Value) {
         .collect();
     schemas["PeriodicRequest"]["properties"]["solve_for"]["enum"] = json!(periodic);
     let vary = &mut schemas["SweepRequest"]["properties"]["vary"];
-    vary["minItems"] = json!(1);
     vary["maxItems"] = json!(2);
-    push_required(&mut schemas["SweepRequest"], "vary");
+    if schemas["SweepRequest"]["properties"]
+        .get("points")
+        .is_some()
+    {
+        schemas["SweepRequest"]["properties"]["points"]["minItems"] = json!(1);
+    }
+    // (`vary` is not required: a list of `points` is the other way to give a sweep.)
     // `params` and its deprecated alias `base` not both: a `not` at the request's root makes
     // schemathesis' negative cases take valid requests for invalid ones, so it is left to the
     // validator (and `base`'s description).
