@@ -29,7 +29,6 @@ RELATIONS = [
     (r"base", "give params or its deprecated alias base, not both"),
     (r"vary|points", "give vary or points"),  # /sweep: an axis grid or a list of points
     (r"vary", "must have one or two axes"),  # /sweep: ... one of the two given
-    (r"inputs", "choose theta_dot_rear_start or speed_start, not both"),  # /sensitivity
     (r"[a-z_]+", "belongs to method"),  # /sensitivity: a field of the other method
     (r"ranges", "method sobol needs"),  # /sensitivity: what a method needs
     (r"ranges\[\d+\](\.[a-z_]+)?", ""),  # /sensitivity: what a range needs depends on its distribution

@@ -11,6 +11,37 @@
 //! The HTTP layer (`crate::http`) and the command line both drive an [`Endpoint`], so they give
 //! the same bytes.
 
+/// Trait impls for an enum of names that a request reads from a JSON string only. serde's derived
+/// enums also read an object (`{"ramp": null}`), and through serde_json a number becomes a syntax
+/// error, which would answer valid JSON with a 400; in the contract a named choice is a string,
+/// and anything else is a 422 naming the field. The enum derives `Serialize` and `Deserialize` with
+/// `#[serde(remote = "Self")]`, which turns the derived code into inherent functions; the impls
+/// here call them, the deserializer on the string alone.
+macro_rules! string_enum {
+    ($name:ty) => {
+        impl<'de> serde::Deserialize<'de> for $name {
+            fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+                struct Name;
+                impl<'de> serde::de::Visitor<'de> for Name {
+                    type Value = $name;
+                    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                        f.write_str("a string")
+                    }
+                    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<$name, E> {
+                        <$name>::deserialize(serde::de::IntoDeserializer::<E>::into_deserializer(v))
+                    }
+                }
+                deserializer.deserialize_str(Name)
+            }
+        }
+        impl serde::Serialize for $name {
+            fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+                <$name>::serialize(self, serializer)
+            }
+        }
+    };
+}
+
 pub mod csv;
 pub mod decode;
 pub mod error;

@@ -26,6 +26,7 @@ use double_support_solver::{self as solver, Deadline, SolveOptions, ValidationEr
 /// Minimise or maximise.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
+#[serde(remote = "Self")]
 pub enum OptimizeGoal {
     /// The least value (default).
     #[default]
@@ -33,6 +34,8 @@ pub enum OptimizeGoal {
     /// The greatest value.
     Maximize,
 }
+
+string_enum!(OptimizeGoal);
 
 /// One varied input and its bounds, in its unit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -52,6 +55,7 @@ pub struct OptimizeInput {
 /// The kind of a constraint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
+#[serde(remote = "Self")]
 pub enum ConstraintKind {
     /// Unilateral contact and friction hold.
     Feasible,
@@ -61,8 +65,11 @@ pub enum ConstraintKind {
     Output,
 }
 
+string_enum!(ConstraintKind);
+
 /// `<=` or `>=`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(remote = "Self")]
 pub enum ConstraintRelation {
     /// At most.
     #[serde(rename = "<=")]
@@ -71,6 +78,8 @@ pub enum ConstraintRelation {
     #[serde(rename = ">=")]
     AtLeast,
 }
+
+string_enum!(ConstraintRelation);
 
 /// One constraint: `{"kind": "feasible"}`, `{"kind": "periodic", "tolerance": 1e-6}` or
 /// `{"kind": "output", "output": "duration", "relation": "<=", "value": 0.2}`.

@@ -47,6 +47,7 @@ pub struct ThetaDotGrid {
 /// The front force of a portrait.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
+#[serde(remote = "Self")]
 pub enum Forcing {
     /// The DSP force law, `F_F = min(t / t_f, 1) F_iSSP`, with `t_f` from solving `params`.
     Ramp,
@@ -54,6 +55,8 @@ pub enum Forcing {
     #[serde(rename = "none")]
     Unforced,
 }
+
+string_enum!(Forcing);
 
 /// `POST /phase-plane`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]

@@ -24,6 +24,7 @@ use double_support_solver::{self as solver, Deadline, ValidationErrors};
 /// Which study.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
+#[serde(remote = "Self")]
 pub enum SensitivityMethod {
     /// Derivatives and elasticities at the base point.
     #[default]
@@ -32,9 +33,12 @@ pub enum SensitivityMethod {
     Sobol,
 }
 
+string_enum!(SensitivityMethod);
+
 /// How local derivatives are taken.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
+#[serde(remote = "Self")]
 pub enum DerivativeMethod {
     /// The variational equations and the implicit-function theorem (differences only where the
     /// structure is not recognised).
@@ -44,9 +48,12 @@ pub enum DerivativeMethod {
     Differences,
 }
 
+string_enum!(DerivativeMethod);
+
 /// The distribution of a Sobol input.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "snake_case")]
+#[serde(remote = "Self")]
 pub enum DistributionKind {
     /// Uniform on `[low, high]`.
     #[default]
@@ -54,6 +61,8 @@ pub enum DistributionKind {
     /// Normal with `mean` and `sd`, truncated to `[low, high]` (the input's range when left out).
     Normal,
 }
+
+string_enum!(DistributionKind);
 
 /// One input of a Sobol study and its distribution, in the input's unit.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, ToSchema)]

@@ -155,6 +155,41 @@ fn the_same_input_gives_byte_identical_output() {
 }
 
 #[test]
+fn a_named_choice_is_a_string_and_anything_else_names_its_field() {
+    // Valid JSON of the wrong type where a name belongs is a 422 on that field, never a 400, and
+    // the object form serde would read an enum from (`{"ramp": null}`) is refused too.
+    for (command, body, field) in [
+        ("phase-plane", r#"{"forcing": 5}"#, "forcing"),
+        ("phase-plane", r#"{"forcing": true}"#, "forcing"),
+        ("phase-plane", r#"{"forcing": {"ramp": null}}"#, "forcing"),
+        ("phase-plane", r#"{"forcing": ["ramp"]}"#, "forcing"),
+        ("sensitivity", r#"{"method": 5}"#, "method"),
+        ("sensitivity", r#"{"method": {"local": null}}"#, "method"),
+        ("optimize", r#"{"goal": 1}"#, "goal"),
+    ] {
+        let out = run(&[command], body);
+        assert!(!out.status.success(), "{command} {body}");
+        let p = json(&out.stderr);
+        assert_eq!(p["status"], 422, "{command} {body}: {p}");
+        assert_eq!(p["errors"][0]["field"], field, "{command} {body}: {p}");
+        let message = p["errors"][0]["message"].as_str().unwrap();
+        assert!(message.starts_with("invalid type"), "{message}");
+    }
+    // The names themselves still read, and an unknown one lists the choices.
+    let out = run(&["phase-plane"], r#"{"forcing": "none", "samples": 2}"#);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let p = json(&run(&["phase-plane"], r#"{"forcing": "rampe"}"#).stderr);
+    assert_eq!(
+        p["errors"][0]["message"],
+        "unknown variant `rampe`, expected `ramp` or `none`"
+    );
+}
+
+#[test]
 fn malformed_json_is_a_400() {
     for body in ["{", "{\"params\": }", "not json", "{} trailing"] {
         let p = problem(body);
