@@ -9,7 +9,6 @@ use utoipa::ToSchema;
 
 use super::decode::decode;
 use super::inputs::{self, Numerics, Params, ParamsField};
-use super::limits::Count;
 use super::sensitivity::output_unit;
 use super::solve::{SolveRequest, SolveResponse};
 use super::units::{self, Units};
@@ -18,7 +17,7 @@ use super::{ApiError, Cost, Endpoint, Meta, hash_of};
 use double_support_solver::optimize::{
     self, Constraint, Goal, Outcome, Problem, Relation, Stop, Variable,
 };
-use double_support_solver::params::Parameter;
+use double_support_solver::requests;
 use double_support_solver::study::Output;
 use double_support_solver::warnings as solver_warnings;
 use double_support_solver::{self as solver, Deadline, SolveOptions, ValidationErrors};
@@ -94,9 +93,9 @@ pub struct ConstraintSpec {
 }
 
 /// The periodic tolerance of a request that leaves it out, m/s.
-pub const PERIODIC_TOLERANCE: f64 = 1e-6;
+pub const PERIODIC_TOLERANCE: f64 = requests::PERIODIC_TOLERANCE;
 /// The optimiser's step tolerance (relative to each input's box) when left out.
-pub const XTOL: f64 = 1e-8;
+pub const XTOL: f64 = requests::XTOL;
 
 /// `POST /optimize`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, ToSchema)]
@@ -320,81 +319,63 @@ impl Endpoint for PreparedOptimize {
             found = solver_warnings::of_inputs(&base, &p);
             n
         });
-        let objective = match request.objective.as_deref() {
-            Some(name) => Output::parse(name)
-                .map_err(|m| errors.push("objective", m))
-                .ok(),
-            None => {
-                errors.push(
-                    "objective",
-                    "is required: the name of the output to optimise, e.g. duration",
-                );
-                None
-            }
-        };
-        let variables: Vec<Variable> = request
+        let inputs: Vec<requests::InputSpec<'_>> = request
             .inputs
             .iter()
-            .enumerate()
-            .filter_map(|(k, i)| match Parameter::parse(&i.parameter) {
-                Ok(parameter) => Some(Variable {
-                    parameter,
-                    low: i.low,
-                    high: i.high,
-                }),
-                Err(m) => {
-                    errors.push(format!("inputs[{k}].parameter"), m);
-                    None
-                }
+            .map(|i| requests::InputSpec {
+                parameter: &i.parameter,
+                low: i.low,
+                high: i.high,
             })
             .collect();
-        let mut canonical_constraints = Vec::new();
-        let constraints: Vec<Constraint> = request
+        let constraints: Vec<requests::ConstraintSpec<'_>> = request
             .constraints
             .iter()
-            .enumerate()
-            .filter_map(|(k, c)| {
-                let field = format!("constraints[{k}]");
-                let (constraint, canonical) = constraint(c, &field, &mut errors)?;
-                canonical_constraints.push(canonical);
-                Some(constraint)
+            .map(|c| requests::ConstraintSpec {
+                kind: match c.kind {
+                    ConstraintKind::Feasible => requests::ConstraintKind::Feasible,
+                    ConstraintKind::Periodic => requests::ConstraintKind::Periodic,
+                    ConstraintKind::Output => requests::ConstraintKind::Output,
+                },
+                tolerance: c.tolerance,
+                output: c.output.as_deref(),
+                relation: c.relation.map(|r| match r {
+                    ConstraintRelation::AtMost => Relation::AtMost,
+                    ConstraintRelation::AtLeast => Relation::AtLeast,
+                }),
+                value: c.value,
             })
             .collect();
-        let starts = Count::OptimizeStarts.or_default(request.starts);
-        Count::OptimizeStarts.check(&mut errors, "starts", starts);
-        let max_evaluations = Count::OptimizeEvaluations.or_default(request.max_evaluations);
-        Count::OptimizeEvaluations.check(&mut errors, "max_evaluations", max_evaluations);
-        let samples = Count::OptimizeSamples.or_default(request.samples);
-        Count::OptimizeSamples.check(&mut errors, "samples", samples);
-        let xtol = request.xtol.unwrap_or(XTOL);
-        let problem = match (objective, errors.0.is_empty()) {
-            (Some(objective), true) => {
-                let goal = match request.goal {
+        let checked = requests::optimize(
+            &base,
+            &requests::Optimize {
+                goal: match request.goal {
                     OptimizeGoal::Minimize => Goal::Minimize,
                     OptimizeGoal::Maximize => Goal::Maximize,
-                };
-                match Problem::parse(
-                    &base,
-                    goal,
-                    objective,
-                    &variables,
-                    &constraints,
-                    starts,
-                    max_evaluations,
-                    xtol,
-                ) {
-                    Ok(p) => Some(p),
-                    Err(problems) => {
-                        for p in problems {
-                            let (field, message) = p.split_once(": ").unwrap_or(("inputs", &p));
-                            errors.push(field.to_string(), message.to_string());
-                        }
-                        None
-                    }
-                }
-            }
-            _ => None,
-        };
+                },
+                objective: request.objective.as_deref(),
+                inputs: &inputs,
+                constraints: &constraints,
+                starts: request.starts,
+                max_evaluations: request.max_evaluations,
+                xtol: request.xtol,
+                samples: request.samples,
+            },
+            &mut errors,
+        );
+        let canonical_constraints = checked
+            .constraints
+            .iter()
+            .map(canonical_constraint)
+            .collect();
+        let (starts, max_evaluations, xtol, samples) = (
+            checked.starts,
+            checked.max_evaluations,
+            checked.xtol,
+            checked.samples,
+        );
+        let (problem, objective, variables) =
+            (checked.problem, checked.objective, checked.variables);
         let canonical = OptimizeRequest {
             params: request.params.canonical(),
             numerics: request.numerics.canonical(),
@@ -532,103 +513,33 @@ impl Endpoint for PreparedOptimize {
     }
 }
 
-/// One constraint of a request as the solver's, with its canonical form, or `None` with its
-/// problems recorded.
-fn constraint(
-    c: &ConstraintSpec,
-    field: &str,
-    errors: &mut ValidationErrors,
-) -> Option<(Constraint, ConstraintSpec)> {
-    let stray = |errors: &mut ValidationErrors, names: &[(&str, bool)]| {
-        for (name, given) in names {
-            if *given {
-                errors.push(
-                    format!("{field}.{name}"),
-                    format!("does not belong to a {:?} constraint", c.kind).to_lowercase(),
-                );
-            }
-        }
-    };
-    let blank = ConstraintSpec {
-        kind: c.kind,
+/// A checked constraint as a request writes it, its defaults filled in.
+fn canonical_constraint(c: &Constraint) -> ConstraintSpec {
+    let blank = |kind| ConstraintSpec {
+        kind,
         tolerance: None,
         output: None,
         relation: None,
         value: None,
     };
-    match c.kind {
-        ConstraintKind::Feasible => {
-            stray(
-                errors,
-                &[
-                    ("tolerance", c.tolerance.is_some()),
-                    ("output", c.output.is_some()),
-                    ("relation", c.relation.is_some()),
-                    ("value", c.value.is_some()),
-                ],
-            );
-            Some((Constraint::Feasible, blank))
-        }
-        ConstraintKind::Periodic => {
-            stray(
-                errors,
-                &[
-                    ("output", c.output.is_some()),
-                    ("relation", c.relation.is_some()),
-                    ("value", c.value.is_some()),
-                ],
-            );
-            let tolerance = c.tolerance.unwrap_or(PERIODIC_TOLERANCE);
-            Some((
-                Constraint::Periodic { tolerance },
-                ConstraintSpec {
-                    tolerance: Some(tolerance),
-                    ..blank
-                },
-            ))
-        }
-        ConstraintKind::Output => {
-            stray(errors, &[("tolerance", c.tolerance.is_some())]);
-            let output = match c.output.as_deref().map(Output::parse) {
-                Some(Ok(o)) => Some(o),
-                Some(Err(m)) => {
-                    errors.push(format!("{field}.output"), m);
-                    None
-                }
-                None => {
-                    errors.push(
-                        format!("{field}.output"),
-                        "an output constraint names its output",
-                    );
-                    None
-                }
-            };
-            if c.relation.is_none() {
-                errors.push(format!("{field}.relation"), "must be \"<=\" or \">=\"");
-            }
-            if c.value.is_none() {
-                errors.push(
-                    format!("{field}.value"),
-                    "an output constraint needs its value",
-                );
-            }
-            let (output, relation, value) = (output?, c.relation?, c.value?);
-            Some((
-                Constraint::Output {
-                    output,
-                    relation: match relation {
-                        ConstraintRelation::AtMost => Relation::AtMost,
-                        ConstraintRelation::AtLeast => Relation::AtLeast,
-                    },
-                    value,
-                },
-                ConstraintSpec {
-                    output: Some(output.name().into()),
-                    relation: Some(relation),
-                    value: Some(value),
-                    ..blank
-                },
-            ))
-        }
+    match *c {
+        Constraint::Feasible => blank(ConstraintKind::Feasible),
+        Constraint::Periodic { tolerance } => ConstraintSpec {
+            tolerance: Some(tolerance),
+            ..blank(ConstraintKind::Periodic)
+        },
+        Constraint::Output {
+            output,
+            relation,
+            value,
+        } => ConstraintSpec {
+            output: Some(output.name().into()),
+            relation: Some(match relation {
+                Relation::AtMost => ConstraintRelation::AtMost,
+                Relation::AtLeast => ConstraintRelation::AtLeast,
+            }),
+            value: Some(value),
+            ..blank(ConstraintKind::Output)
+        },
     }
 }

@@ -10,14 +10,12 @@ use utoipa::ToSchema;
 
 use super::decode::decode;
 use super::inputs::{self, Numerics, Params, ParamsField};
-use super::limits::{Count, Total};
-use super::units::{self, Units};
+use super::units::Units;
 use super::warnings::{self, Warning};
 use super::{ApiError, Cost, Endpoint, Meta, hash_of};
-use double_support_solver::params::Parameter;
+use double_support_solver::requests;
 use double_support_solver::sensitivity::{self, Derivation, LocalStudy};
-use double_support_solver::sobol::{self, Distribution, SobolInput, SobolStudy};
-use double_support_solver::study::Output;
+use double_support_solver::sobol::{self, SobolStudy};
 use double_support_solver::warnings as solver_warnings;
 use double_support_solver::{self as solver, Deadline, ValidationErrors};
 
@@ -246,28 +244,6 @@ pub struct PreparedSensitivity {
     seed: u32,
 }
 
-/// The outputs named in a request, or every problem recorded.
-pub(crate) fn parse_outputs(
-    names: &Option<Vec<String>>,
-    field: &str,
-    errors: &mut ValidationErrors,
-) -> Vec<Output> {
-    let Some(names) = names else {
-        return Output::DEFAULT.to_vec();
-    };
-    names
-        .iter()
-        .enumerate()
-        .filter_map(|(k, n)| match Output::parse(n) {
-            Ok(o) => Some(o),
-            Err(m) => {
-                errors.push(format!("{field}[{k}]"), m);
-                None
-            }
-        })
-        .collect()
-}
-
 impl Endpoint for PreparedSensitivity {
     const ROUTE: &'static str = "/sensitivity";
     type Response = SensitivityResponse;
@@ -299,128 +275,65 @@ impl Endpoint for PreparedSensitivity {
             found = solver_warnings::of_inputs(&base, &p);
             n
         });
-        let outputs = parse_outputs(&request.outputs, "outputs", &mut errors);
-        if request.outputs.as_ref().is_some_and(Vec::is_empty) {
-            errors.push("outputs", "must name at least one output (or be left out)");
-        }
-        let mut canonical = SensitivityRequest {
+        let ranges: Vec<requests::SobolRange<'_>> = request
+            .ranges
+            .iter()
+            .flatten()
+            .map(|r| requests::SobolRange {
+                parameter: &r.parameter,
+                normal: r.distribution == DistributionKind::Normal,
+                low: r.low,
+                high: r.high,
+                mean: r.mean,
+                sd: r.sd,
+            })
+            .collect();
+        let checked = requests::sensitivity(
+            &base,
+            &requests::Sensitivity {
+                sobol: request.method == SensitivityMethod::Sobol,
+                outputs: request.outputs.as_deref(),
+                inputs: request.inputs.as_deref(),
+                derivatives: request.derivatives.map(|d| match d {
+                    DerivativeMethod::Exact => sensitivity::Method::Exact,
+                    DerivativeMethod::Differences => sensitivity::Method::Differences,
+                }),
+                ranges: request.ranges.as_ref().map(|_| ranges.as_slice()),
+                samples: request.samples,
+                seed: request.seed,
+                resamples: request.resamples,
+            },
+            &mut errors,
+        );
+        let canonical = SensitivityRequest {
             params: request.params.canonical(),
             numerics: request.numerics.canonical(),
             method: request.method,
-            outputs: Some(outputs.iter().map(|o| o.name().to_string()).collect()),
-            ..SensitivityRequest::default()
-        };
-        let study = match request.method {
-            SensitivityMethod::Local => {
-                for (field, given) in [
-                    ("ranges", request.ranges.is_some()),
-                    ("samples", request.samples.is_some()),
-                    ("seed", request.seed.is_some()),
-                    ("resamples", request.resamples.is_some()),
-                ] {
-                    if given {
-                        errors.push(field, "belongs to method sobol, not local");
-                    }
-                }
-                let names = request.inputs.clone().unwrap_or_default();
-                let parameters: Vec<Parameter> = names
+            outputs: Some(
+                checked
+                    .outputs
                     .iter()
-                    .enumerate()
-                    .filter_map(|(k, n)| match Parameter::parse(n) {
-                        Ok(p) => Some(p),
-                        Err(m) => {
-                            errors.push(format!("inputs[{k}]"), m);
-                            None
-                        }
-                    })
-                    .collect();
-                if request.inputs.as_ref().is_some_and(Vec::is_empty) {
-                    errors.push("inputs", "must name at least one input (or be left out)");
-                }
-                let method = request.derivatives.unwrap_or_default();
-                let study = (errors.0.is_empty())
-                    .then(|| LocalStudy::parse(&base, &parameters, &outputs))
-                    .transpose()
-                    .unwrap_or_else(|m| {
-                        errors.push("inputs", m);
-                        None
-                    });
-                canonical.inputs = study.as_ref().map(|s| {
-                    s.inputs()
-                        .iter()
-                        .map(|p| p.name().to_string())
-                        .collect::<Vec<_>>()
-                });
-                canonical.derivatives = Some(method);
-                study.map(|s| {
-                    Study::Local(
-                        s,
-                        match method {
-                            DerivativeMethod::Exact => sensitivity::Method::Exact,
-                            DerivativeMethod::Differences => sensitivity::Method::Differences,
-                        },
-                    )
-                })
-            }
-            SensitivityMethod::Sobol => {
-                for (field, given) in [
-                    ("inputs", request.inputs.is_some()),
-                    ("derivatives", request.derivatives.is_some()),
-                ] {
-                    if given {
-                        errors.push(
-                            field,
-                            "belongs to method local; sobol takes its inputs as ranges",
-                        );
-                    }
-                }
-                let samples = Count::SobolSamples.or_default(request.samples);
-                Count::SobolSamples.check(&mut errors, "samples", samples);
-                let resamples = Count::Resamples.or_default(request.resamples);
-                Count::Resamples.check(&mut errors, "resamples", resamples);
-                let seed = request.seed.unwrap_or(0);
-                let ranges = request.ranges.clone().unwrap_or_default();
-                if ranges.is_empty() {
-                    errors.push("ranges", "method sobol needs at least one input range");
-                }
-                let sobol_inputs: Vec<SobolInput> = ranges
-                    .iter()
-                    .enumerate()
-                    .filter_map(|(k, r)| sobol_input(r, &format!("ranges[{k}]"), &mut errors))
-                    .collect();
-                let evaluations = samples.saturating_mul(ranges.len() + 2);
-                let most = Total::SobolEvaluations.limit();
-                if evaluations > most {
-                    errors.push(
-                        "samples",
-                        format!(
-                            "{samples} samples of {} inputs need {evaluations} solves, more than \
-                             the limit of {most}",
-                            ranges.len()
-                        ),
-                    );
-                }
-                canonical.ranges = Some(ranges);
-                canonical.samples = Some(samples);
-                canonical.seed = Some(seed);
-                canonical.resamples = Some(resamples);
-                let study = errors.0.is_empty().then(|| {
-                    SobolStudy::parse(&base, &sobol_inputs, &outputs, samples, seed, resamples)
-                });
-                match study {
-                    Some(Ok(s)) => Some(Study::Sobol(s)),
-                    Some(Err(problems)) => {
-                        for p in problems {
-                            // The solver names its inputs `inputs[k]`; the request calls them ranges.
-                            let (field, message) = p.split_once(": ").unwrap_or(("ranges", &p));
-                            errors.push(field.replacen("inputs", "ranges", 1), message.to_string());
-                        }
-                        None
-                    }
-                    None => None,
-                }
-            }
+                    .map(|o| o.name().to_string())
+                    .collect(),
+            ),
+            inputs: checked
+                .inputs
+                .as_ref()
+                .map(|i| i.iter().map(|p| p.name().to_string()).collect()),
+            derivatives: checked.derivatives.map(|d| match d {
+                sensitivity::Method::Exact => DerivativeMethod::Exact,
+                sensitivity::Method::Differences => DerivativeMethod::Differences,
+            }),
+            ranges: (request.method == SensitivityMethod::Sobol)
+                .then(|| request.ranges.clone().unwrap_or_default()),
+            samples: checked.samples,
+            seed: checked.seed,
+            resamples: checked.resamples,
         };
+        let study = checked.study.map(|s| match s {
+            requests::SensitivityStudy::Local(s, m) => Study::Local(s, m),
+            requests::SensitivityStudy::Sobol(s) => Study::Sobol(s),
+        });
         match (study, numerics) {
             (Some(study), Some(numerics)) if errors.0.is_empty() => Ok(PreparedSensitivity {
                 hash: hash_of(&canonical),
@@ -470,10 +383,7 @@ impl Endpoint for PreparedSensitivity {
                             output_value: y,
                             derivative: e.derivative,
                             error: e.error,
-                            derivative_unit: ratio_unit(
-                                output_unit(e.output),
-                                units::of_parameter(e.input),
-                            ),
+                            derivative_unit: requests::derivative_unit(e.output, e.input),
                             elasticity: e.elasticity,
                             elasticity_error: e.elasticity_error,
                             derivation: match e.derivation {
@@ -561,81 +471,8 @@ impl Endpoint for PreparedSensitivity {
     }
 }
 
-/// A Sobol range as the solver's input, or `None` with its problems recorded.
-fn sobol_input(r: &SobolRange, field: &str, errors: &mut ValidationErrors) -> Option<SobolInput> {
-    let parameter = match Parameter::parse(&r.parameter) {
-        Ok(p) => p,
-        Err(m) => {
-            errors.push(format!("{field}.parameter"), m);
-            return None;
-        }
-    };
-    let range = parameter.range();
-    let edge = |b: solver::params::Bound, inward: f64| match b {
-        solver::params::Bound::Closed(v) => v,
-        // An open end: the nearest number inside.
-        solver::params::Bound::Open(v) => v + inward * v.abs().max(1.0) * f64::EPSILON * 4.0,
-    };
-    let distribution = match r.distribution {
-        DistributionKind::Uniform => {
-            for (name, given) in [("mean", r.mean.is_some()), ("sd", r.sd.is_some())] {
-                if given {
-                    errors.push(
-                        format!("{field}.{name}"),
-                        "belongs to a normal distribution",
-                    );
-                }
-            }
-            match (r.low, r.high) {
-                (Some(low), Some(high)) => Distribution::Uniform { low, high },
-                _ => {
-                    errors.push(field.to_string(), "a uniform range needs low and high");
-                    return None;
-                }
-            }
-        }
-        DistributionKind::Normal => match (r.mean, r.sd) {
-            (Some(mean), Some(sd)) => Distribution::Normal {
-                mean,
-                sd,
-                low: r.low.unwrap_or_else(|| edge(range.low, 1.0)),
-                high: r.high.unwrap_or_else(|| edge(range.high, -1.0)),
-            },
-            _ => {
-                errors.push(field.to_string(), "a normal range needs mean and sd");
-                return None;
-            }
-        },
-    };
-    Some(SobolInput {
-        parameter,
-        distribution,
-    })
-}
-
 /// An output's unit as the answers write it (`1` for a dimensionless number).
-pub(crate) fn output_unit(o: Output) -> &'static str {
-    match o.unit() {
-        "" => "1",
-        u => u,
-    }
-}
-
-/// `y/x`: the unit of a derivative.
-fn ratio_unit(output: &str, input: &str) -> String {
-    let wrap = |u: &str| {
-        if u.contains('/') {
-            format!("({u})")
-        } else {
-            u.to_string()
-        }
-    };
-    match (output, input) {
-        (o, "1") => o.to_string(),
-        ("1", i) => format!("1/{}", wrap(i)),
-        (o, i) => format!("{}/{}", wrap(o), wrap(i)),
-    }
-}
+pub(crate) use requests::output_unit;
 
 /// The CSV form: one row per input × output. Local: `input,output,input_value,output_value,
 /// derivative,error,derivative_unit,elasticity,elasticity_error,derivation`; Sobol:

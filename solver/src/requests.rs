@@ -1,0 +1,894 @@
+//! The checks of the study requests, `/sensitivity` and `/optimize`, once their bodies are
+//! decoded: defaults, the fields that belong to another method or constraint kind, names of
+//! inputs and outputs, counts against `limits`, and the studies' own `parse`, every problem named
+//! by its request field. The service (`src/api/{sensitivity,optimize}.rs`) and the Python package
+//! (`python/src/request.rs`) each decode a body their own way (JSON bytes, Python objects) into
+//! the plain views here and call these functions, so that both refuse a request with the same
+//! `[{field, message}]` in the same order. The inputs and numerics (`Params::parse`,
+//! `Numerics::parse`) are checked before, by the caller, into the same `errors`.
+
+use crate::limits::{Count, Total};
+use crate::optimize::{Constraint, Goal, Problem, Relation, Variable};
+use crate::params::{Bound, Parameter, ParamsInput, ValidationErrors};
+use crate::sensitivity::{LocalStudy, Method};
+use crate::sobol::{Distribution, SobolInput, SobolStudy};
+use crate::study::Output;
+
+/// The periodic tolerance of a constraint that leaves it out, m/s.
+pub const PERIODIC_TOLERANCE: f64 = 1e-6;
+/// The optimiser's step tolerance (relative to each input's box) when left out.
+pub const XTOL: f64 = 1e-8;
+/// The Sobol seed when left out.
+pub const SEED: u32 = 0;
+
+/// An output's unit as the answers write it (`1` for a dimensionless number).
+pub fn output_unit(o: Output) -> &'static str {
+    match o.unit() {
+        "" => "1",
+        u => u,
+    }
+}
+
+/// An input's unit as the answers write it (`1` for a dimensionless one).
+pub fn input_unit(p: Parameter) -> &'static str {
+    match p.range().unit {
+        "" => "1",
+        unit => unit,
+    }
+}
+
+/// The unit of `∂output/∂input`: `N/m`, `1/(m/s)`, `J/kg`.
+pub fn derivative_unit(output: Output, input: Parameter) -> String {
+    let wrap = |u: &str| {
+        if u.contains('/') {
+            format!("({u})")
+        } else {
+            u.to_string()
+        }
+    };
+    match (output_unit(output), input_unit(input)) {
+        (o, "1") => o.to_string(),
+        ("1", i) => format!("1/{}", wrap(i)),
+        (o, i) => format!("{}/{}", wrap(o), wrap(i)),
+    }
+}
+
+/// The outputs named under `field` (`Output::DEFAULT` when left out): each unknown name is a
+/// problem at `field[k]`, an empty list one at `field`.
+pub fn outputs(
+    names: Option<&[String]>,
+    field: &str,
+    errors: &mut ValidationErrors,
+) -> Vec<Output> {
+    let Some(names) = names else {
+        return Output::DEFAULT.to_vec();
+    };
+    let outputs = names
+        .iter()
+        .enumerate()
+        .filter_map(|(k, n)| match Output::parse(n) {
+            Ok(o) => Some(o),
+            Err(m) => {
+                errors.push(format!("{field}[{k}]"), m);
+                None
+            }
+        })
+        .collect();
+    if names.is_empty() {
+        errors.push(field, "must name at least one output (or be left out)");
+    }
+    outputs
+}
+
+/// One Sobol range as decoded (`distribution` uniform unless `normal`), in the input's unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SobolRange<'a> {
+    /// The input's name.
+    pub parameter: &'a str,
+    /// A normal distribution (else uniform).
+    pub normal: bool,
+    /// Lower end.
+    pub low: Option<f64>,
+    /// Upper end.
+    pub high: Option<f64>,
+    /// The mean (normal only).
+    pub mean: Option<f64>,
+    /// The standard deviation (normal only).
+    pub sd: Option<f64>,
+}
+
+/// A `/sensitivity` request's study fields as decoded (`params` and `numerics` aside).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Sensitivity<'a> {
+    /// `method: "sobol"` (else local).
+    pub sobol: bool,
+    /// `outputs`.
+    pub outputs: Option<&'a [String]>,
+    /// `inputs` (local).
+    pub inputs: Option<&'a [String]>,
+    /// `derivatives` (local).
+    pub derivatives: Option<Method>,
+    /// `ranges` (Sobol).
+    pub ranges: Option<&'a [SobolRange<'a>]>,
+    /// `samples` (Sobol).
+    pub samples: Option<usize>,
+    /// `seed` (Sobol).
+    pub seed: Option<u32>,
+    /// `resamples` (Sobol).
+    pub resamples: Option<usize>,
+}
+
+/// What a checked `/sensitivity` request runs.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SensitivityStudy {
+    /// Local derivatives, taken so.
+    Local(LocalStudy, Method),
+    /// Sobol indices.
+    Sobol(SobolStudy),
+}
+
+/// A `/sensitivity` request checked: the study (`None` when any problem was recorded, this
+/// function's or the caller's before) and the request's fields with their defaults, for its
+/// canonical form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedSensitivity {
+    /// The study.
+    pub study: Option<SensitivityStudy>,
+    /// The outputs.
+    pub outputs: Vec<Output>,
+    /// Local: the inputs as the study takes them (the defaults written out).
+    pub inputs: Option<Vec<Parameter>>,
+    /// Local: how derivatives are taken.
+    pub derivatives: Option<Method>,
+    /// Sobol: the base sample.
+    pub samples: Option<usize>,
+    /// Sobol: the seed.
+    pub seed: Option<u32>,
+    /// Sobol: the bootstrap's resamples.
+    pub resamples: Option<usize>,
+}
+
+/// Checks a `/sensitivity` request's study over the complete inputs `base`, recording every
+/// problem in `errors` (which holds the inputs' and numerics' already).
+pub fn sensitivity(
+    base: &ParamsInput,
+    given: &Sensitivity<'_>,
+    errors: &mut ValidationErrors,
+) -> CheckedSensitivity {
+    let outputs = self::outputs(given.outputs, "outputs", errors);
+    let mut checked = CheckedSensitivity {
+        study: None,
+        outputs: outputs.clone(),
+        inputs: None,
+        derivatives: None,
+        samples: None,
+        seed: None,
+        resamples: None,
+    };
+    if !given.sobol {
+        for (field, there) in [
+            ("ranges", given.ranges.is_some()),
+            ("samples", given.samples.is_some()),
+            ("seed", given.seed.is_some()),
+            ("resamples", given.resamples.is_some()),
+        ] {
+            if there {
+                errors.push(field, "belongs to method sobol, not local");
+            }
+        }
+        let names = given.inputs.unwrap_or_default();
+        let parameters: Vec<Parameter> = names
+            .iter()
+            .enumerate()
+            .filter_map(|(k, n)| match Parameter::parse(n) {
+                Ok(p) => Some(p),
+                Err(m) => {
+                    errors.push(format!("inputs[{k}]"), m);
+                    None
+                }
+            })
+            .collect();
+        if given.inputs.is_some_and(<[String]>::is_empty) {
+            errors.push("inputs", "must name at least one input (or be left out)");
+        }
+        let method = given.derivatives.unwrap_or(Method::Exact);
+        let study = if errors.0.is_empty() {
+            LocalStudy::parse(base, &parameters, &outputs)
+                .map_err(|m| errors.push("inputs", m))
+                .ok()
+        } else {
+            None
+        };
+        checked.inputs = study.as_ref().map(|s| s.inputs().to_vec());
+        checked.derivatives = Some(method);
+        checked.study = study.map(|s| SensitivityStudy::Local(s, method));
+        return checked;
+    }
+    for (field, there) in [
+        ("inputs", given.inputs.is_some()),
+        ("derivatives", given.derivatives.is_some()),
+    ] {
+        if there {
+            errors.push(
+                field,
+                "belongs to method local; sobol takes its inputs as ranges",
+            );
+        }
+    }
+    let samples = Count::SobolSamples.or_default(given.samples);
+    Count::SobolSamples.check(errors, "samples", samples);
+    let resamples = Count::Resamples.or_default(given.resamples);
+    Count::Resamples.check(errors, "resamples", resamples);
+    let seed = given.seed.unwrap_or(SEED);
+    let ranges = given.ranges.unwrap_or_default();
+    if ranges.is_empty() {
+        errors.push("ranges", "method sobol needs at least one input range");
+    }
+    let inputs: Vec<SobolInput> = ranges
+        .iter()
+        .enumerate()
+        .filter_map(|(k, r)| sobol_input(r, &format!("ranges[{k}]"), errors))
+        .collect();
+    let evaluations = samples.saturating_mul(ranges.len() + 2);
+    let most = Total::SobolEvaluations.limit();
+    if evaluations > most {
+        errors.push(
+            "samples",
+            format!(
+                "{samples} samples of {} inputs need {evaluations} solves, more than the limit \
+                 of {most}",
+                ranges.len()
+            ),
+        );
+    }
+    checked.samples = Some(samples);
+    checked.seed = Some(seed);
+    checked.resamples = Some(resamples);
+    if errors.0.is_empty() {
+        match SobolStudy::parse(base, &inputs, &outputs, samples, seed, resamples) {
+            Ok(s) => checked.study = Some(SensitivityStudy::Sobol(s)),
+            Err(problems) => {
+                for p in problems {
+                    // The solver names its inputs `inputs[k]`; the request calls them ranges.
+                    let (field, message) = p.split_once(": ").unwrap_or(("ranges", &p));
+                    errors.push(field.replacen("inputs", "ranges", 1), message.to_string());
+                }
+            }
+        }
+    }
+    checked
+}
+
+/// A Sobol range as the solver's input, or `None` with its problems recorded.
+fn sobol_input(
+    r: &SobolRange<'_>,
+    field: &str,
+    errors: &mut ValidationErrors,
+) -> Option<SobolInput> {
+    let parameter = match Parameter::parse(r.parameter) {
+        Ok(p) => p,
+        Err(m) => {
+            errors.push(format!("{field}.parameter"), m);
+            return None;
+        }
+    };
+    let range = parameter.range();
+    let edge = |b: Bound, inward: f64| match b {
+        Bound::Closed(v) => v,
+        // An open end: the nearest number inside.
+        Bound::Open(v) => v + inward * v.abs().max(1.0) * f64::EPSILON * 4.0,
+    };
+    let distribution = if r.normal {
+        match (r.mean, r.sd) {
+            (Some(mean), Some(sd)) => Distribution::Normal {
+                mean,
+                sd,
+                low: r.low.unwrap_or_else(|| edge(range.low, 1.0)),
+                high: r.high.unwrap_or_else(|| edge(range.high, -1.0)),
+            },
+            _ => {
+                errors.push(field.to_string(), "a normal range needs mean and sd");
+                return None;
+            }
+        }
+    } else {
+        for (name, there) in [("mean", r.mean.is_some()), ("sd", r.sd.is_some())] {
+            if there {
+                errors.push(
+                    format!("{field}.{name}"),
+                    "belongs to a normal distribution",
+                );
+            }
+        }
+        match (r.low, r.high) {
+            (Some(low), Some(high)) => Distribution::Uniform { low, high },
+            _ => {
+                errors.push(field.to_string(), "a uniform range needs low and high");
+                return None;
+            }
+        }
+    };
+    Some(SobolInput {
+        parameter,
+        distribution,
+    })
+}
+
+/// The kind of an optimisation's constraint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConstraintKind {
+    /// `feasible`.
+    Feasible,
+    /// `periodic`.
+    Periodic,
+    /// `output`.
+    Output,
+}
+
+impl ConstraintKind {
+    /// Its name in a request.
+    pub fn name(self) -> &'static str {
+        match self {
+            ConstraintKind::Feasible => "feasible",
+            ConstraintKind::Periodic => "periodic",
+            ConstraintKind::Output => "output",
+        }
+    }
+}
+
+/// One constraint as decoded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConstraintSpec<'a> {
+    /// `kind`.
+    pub kind: ConstraintKind,
+    /// `tolerance` (periodic), m/s.
+    pub tolerance: Option<f64>,
+    /// `output` (output).
+    pub output: Option<&'a str>,
+    /// `relation` (output).
+    pub relation: Option<Relation>,
+    /// `value` (output), in the output's unit.
+    pub value: Option<f64>,
+}
+
+/// One varied input as decoded, its bounds in its unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InputSpec<'a> {
+    /// `parameter`.
+    pub parameter: &'a str,
+    /// `low`.
+    pub low: f64,
+    /// `high`.
+    pub high: f64,
+}
+
+/// An `/optimize` request's fields as decoded (`params` and `numerics` aside).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Optimize<'a> {
+    /// `goal`.
+    pub goal: Goal,
+    /// `objective`.
+    pub objective: Option<&'a str>,
+    /// `inputs`.
+    pub inputs: &'a [InputSpec<'a>],
+    /// `constraints`.
+    pub constraints: &'a [ConstraintSpec<'a>],
+    /// `starts`.
+    pub starts: Option<usize>,
+    /// `max_evaluations`.
+    pub max_evaluations: Option<usize>,
+    /// `xtol`.
+    pub xtol: Option<f64>,
+    /// `samples`.
+    pub samples: Option<usize>,
+}
+
+/// An `/optimize` request checked: the problem (`None` when any problem was recorded) and the
+/// request's fields with their defaults, for its canonical form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedOptimize {
+    /// The problem.
+    pub problem: Option<Problem>,
+    /// The objective, if its name is known.
+    pub objective: Option<Output>,
+    /// The inputs whose names are known, in order.
+    pub variables: Vec<Variable>,
+    /// The constraints that were read, their defaults filled in.
+    pub constraints: Vec<Constraint>,
+    /// Starts.
+    pub starts: usize,
+    /// The evaluation budget.
+    pub max_evaluations: usize,
+    /// The step tolerance.
+    pub xtol: f64,
+    /// Trajectory samples of the solution at the optimum.
+    pub samples: usize,
+}
+
+/// Checks an `/optimize` request over the complete fixed inputs `base`, recording every problem
+/// in `errors` (which holds the inputs' and numerics' already).
+pub fn optimize(
+    base: &ParamsInput,
+    given: &Optimize<'_>,
+    errors: &mut ValidationErrors,
+) -> CheckedOptimize {
+    let objective = match given.objective {
+        Some(name) => Output::parse(name)
+            .map_err(|m| errors.push("objective", m))
+            .ok(),
+        None => {
+            errors.push(
+                "objective",
+                "is required: the name of the output to optimise, e.g. duration",
+            );
+            None
+        }
+    };
+    let variables: Vec<Variable> = given
+        .inputs
+        .iter()
+        .enumerate()
+        .filter_map(|(k, i)| match Parameter::parse(i.parameter) {
+            Ok(parameter) => Some(Variable {
+                parameter,
+                low: i.low,
+                high: i.high,
+            }),
+            Err(m) => {
+                errors.push(format!("inputs[{k}].parameter"), m);
+                None
+            }
+        })
+        .collect();
+    let constraints: Vec<Constraint> = given
+        .constraints
+        .iter()
+        .enumerate()
+        .filter_map(|(k, c)| constraint(c, &format!("constraints[{k}]"), errors))
+        .collect();
+    let starts = Count::OptimizeStarts.or_default(given.starts);
+    Count::OptimizeStarts.check(errors, "starts", starts);
+    let max_evaluations = Count::OptimizeEvaluations.or_default(given.max_evaluations);
+    Count::OptimizeEvaluations.check(errors, "max_evaluations", max_evaluations);
+    let samples = Count::OptimizeSamples.or_default(given.samples);
+    Count::OptimizeSamples.check(errors, "samples", samples);
+    let xtol = given.xtol.unwrap_or(XTOL);
+    let problem = match objective {
+        Some(objective) if errors.0.is_empty() => match Problem::parse(
+            base,
+            given.goal,
+            objective,
+            &variables,
+            &constraints,
+            starts,
+            max_evaluations,
+            xtol,
+        ) {
+            Ok(p) => Some(p),
+            Err(problems) => {
+                for p in problems {
+                    let (field, message) = p.split_once(": ").unwrap_or(("inputs", &p));
+                    errors.push(field.to_string(), message.to_string());
+                }
+                None
+            }
+        },
+        _ => None,
+    };
+    CheckedOptimize {
+        problem,
+        objective,
+        variables,
+        constraints,
+        starts,
+        max_evaluations,
+        xtol,
+        samples,
+    }
+}
+
+/// One constraint of a request as the solver's, or `None` with its problems recorded.
+fn constraint(
+    c: &ConstraintSpec<'_>,
+    field: &str,
+    errors: &mut ValidationErrors,
+) -> Option<Constraint> {
+    let stray = |errors: &mut ValidationErrors, names: &[(&str, bool)]| {
+        for (name, there) in names {
+            if *there {
+                errors.push(
+                    format!("{field}.{name}"),
+                    format!("does not belong to a {} constraint", c.kind.name()),
+                );
+            }
+        }
+    };
+    match c.kind {
+        ConstraintKind::Feasible => {
+            stray(
+                errors,
+                &[
+                    ("tolerance", c.tolerance.is_some()),
+                    ("output", c.output.is_some()),
+                    ("relation", c.relation.is_some()),
+                    ("value", c.value.is_some()),
+                ],
+            );
+            Some(Constraint::Feasible)
+        }
+        ConstraintKind::Periodic => {
+            stray(
+                errors,
+                &[
+                    ("output", c.output.is_some()),
+                    ("relation", c.relation.is_some()),
+                    ("value", c.value.is_some()),
+                ],
+            );
+            Some(Constraint::Periodic {
+                tolerance: c.tolerance.unwrap_or(PERIODIC_TOLERANCE),
+            })
+        }
+        ConstraintKind::Output => {
+            stray(errors, &[("tolerance", c.tolerance.is_some())]);
+            let output = match c.output.map(Output::parse) {
+                Some(Ok(o)) => Some(o),
+                Some(Err(m)) => {
+                    errors.push(format!("{field}.output"), m);
+                    None
+                }
+                None => {
+                    errors.push(
+                        format!("{field}.output"),
+                        "an output constraint names its output",
+                    );
+                    None
+                }
+            };
+            if c.relation.is_none() {
+                errors.push(format!("{field}.relation"), "must be \"<=\" or \">=\"");
+            }
+            if c.value.is_none() {
+                errors.push(
+                    format!("{field}.value"),
+                    "an output constraint needs its value",
+                );
+            }
+            Some(Constraint::Output {
+                output: output?,
+                relation: c.relation?,
+                value: c.value?,
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::paper_input;
+
+    fn fields(errors: &ValidationErrors) -> Vec<(&str, &str)> {
+        errors
+            .0
+            .iter()
+            .map(|e| (e.field.as_str(), e.message.as_str()))
+            .collect()
+    }
+
+    #[test]
+    fn derivative_units_bracket_compound_units() {
+        assert_eq!(
+            derivative_unit(Output::Duration, Parameter::FootSeparation),
+            "s/m"
+        );
+        assert_eq!(
+            derivative_unit(Output::Duration, Parameter::FrictionCoefficient),
+            "s"
+        );
+        assert_eq!(
+            derivative_unit(Output::FrictionMargin, Parameter::SpeedStart),
+            "1/(m/s)"
+        );
+        assert_eq!(input_unit(Parameter::FrictionCoefficient), "1");
+    }
+
+    #[test]
+    fn local_defaults_take_every_continuous_input_and_the_default_outputs() {
+        let mut errors = ValidationErrors::default();
+        let checked = sensitivity(&paper_input(), &Sensitivity::default(), &mut errors);
+        assert!(errors.0.is_empty(), "{errors:?}");
+        assert_eq!(checked.outputs, Output::DEFAULT.to_vec());
+        assert_eq!(
+            checked.inputs.as_deref(),
+            Some(crate::study::default_inputs(&paper_input()).as_slice())
+        );
+        assert_eq!(checked.derivatives, Some(Method::Exact));
+        assert!(matches!(
+            checked.study,
+            Some(SensitivityStudy::Local(_, Method::Exact))
+        ));
+        assert_eq!((checked.samples, checked.seed), (None, None));
+    }
+
+    #[test]
+    fn local_refuses_sobol_fields_unknown_names_and_empty_lists() {
+        let names = ["mass".to_string(), "weight".to_string()];
+        let none: [String; 0] = [];
+        let mut errors = ValidationErrors::default();
+        let checked = sensitivity(
+            &paper_input(),
+            &Sensitivity {
+                outputs: Some(&none),
+                inputs: Some(&names),
+                samples: Some(64),
+                seed: Some(3),
+                ..Sensitivity::default()
+            },
+            &mut errors,
+        );
+        assert!(checked.study.is_none());
+        let found = fields(&errors);
+        assert_eq!(
+            found[0],
+            ("outputs", "must name at least one output (or be left out)")
+        );
+        assert_eq!(found[1], ("samples", "belongs to method sobol, not local"));
+        assert_eq!(found[2], ("seed", "belongs to method sobol, not local"));
+        assert_eq!(found[3].0, "inputs[1]");
+        assert_eq!(found.len(), 4);
+    }
+
+    #[test]
+    fn sobol_checks_ranges_counts_and_the_solver_names_ranges() {
+        let ranges = [
+            SobolRange {
+                parameter: "foot_separation",
+                normal: false,
+                low: Some(0.7),
+                high: None,
+                mean: Some(0.8),
+                sd: None,
+            },
+            SobolRange {
+                parameter: "mass",
+                normal: true,
+                low: None,
+                high: None,
+                mean: Some(70.0),
+                sd: None,
+            },
+            SobolRange {
+                parameter: "hip",
+                normal: false,
+                low: Some(0.9),
+                high: Some(1.1),
+                mean: None,
+                sd: None,
+            },
+        ];
+        let mut errors = ValidationErrors::default();
+        let checked = sensitivity(
+            &paper_input(),
+            &Sensitivity {
+                sobol: true,
+                derivatives: Some(Method::Differences),
+                ranges: Some(&ranges),
+                samples: Some(4),
+                ..Sensitivity::default()
+            },
+            &mut errors,
+        );
+        assert!(checked.study.is_none());
+        let found = fields(&errors);
+        assert_eq!(
+            found[0],
+            (
+                "derivatives",
+                "belongs to method local; sobol takes its inputs as ranges"
+            )
+        );
+        assert_eq!(found[1].0, "samples");
+        assert_eq!(
+            found[2],
+            ("ranges[0].mean", "belongs to a normal distribution")
+        );
+        assert_eq!(
+            found[3],
+            ("ranges[0]", "a uniform range needs low and high")
+        );
+        assert_eq!(found[4], ("ranges[1]", "a normal range needs mean and sd"));
+        assert_eq!(found[5].0, "ranges[2].parameter");
+        assert_eq!(found.len(), 6);
+        assert_eq!(
+            (checked.samples, checked.seed, checked.resamples),
+            (Some(4), Some(SEED), Some(Count::Resamples.or_default(None)))
+        );
+
+        // A range outside the input's own: the solver's problem, named as a range.
+        let outside = [SobolRange {
+            parameter: "foot_separation",
+            normal: false,
+            low: Some(-1.0),
+            high: Some(0.9),
+            mean: None,
+            sd: None,
+        }];
+        let mut errors = ValidationErrors::default();
+        let checked = sensitivity(
+            &paper_input(),
+            &Sensitivity {
+                sobol: true,
+                ranges: Some(&outside),
+                samples: Some(16),
+                ..Sensitivity::default()
+            },
+            &mut errors,
+        );
+        assert!(checked.study.is_none());
+        assert_eq!(errors.0.len(), 1);
+        assert_eq!(errors.0[0].field, "ranges[0]");
+    }
+
+    #[test]
+    fn sobol_total_solves_are_limited() {
+        let ranges = [SobolRange {
+            parameter: "foot_separation",
+            normal: false,
+            low: Some(0.7),
+            high: Some(0.9),
+            mean: None,
+            sd: None,
+        }];
+        let mut errors = ValidationErrors::default();
+        let samples = Count::SobolSamples.range().1;
+        let many: Vec<SobolRange<'_>> = std::iter::repeat_n(ranges[0], 128).collect();
+        sensitivity(
+            &paper_input(),
+            &Sensitivity {
+                sobol: true,
+                ranges: Some(&many),
+                samples: Some(samples),
+                ..Sensitivity::default()
+            },
+            &mut errors,
+        );
+        assert!(
+            errors
+                .0
+                .iter()
+                .any(|e| e.field == "samples" && e.message.contains("more than the limit")),
+            "{errors:?}"
+        );
+    }
+
+    #[test]
+    fn optimize_needs_an_objective_and_checks_each_constraint() {
+        let constraints = [
+            ConstraintSpec {
+                kind: ConstraintKind::Feasible,
+                tolerance: Some(1e-3),
+                output: None,
+                relation: None,
+                value: None,
+            },
+            ConstraintSpec {
+                kind: ConstraintKind::Output,
+                tolerance: None,
+                output: None,
+                relation: None,
+                value: None,
+            },
+        ];
+        let inputs = [InputSpec {
+            parameter: "legs",
+            low: 0.7,
+            high: 1.0,
+        }];
+        let mut errors = ValidationErrors::default();
+        let checked = optimize(
+            &paper_input(),
+            &Optimize {
+                goal: Goal::Minimize,
+                objective: None,
+                inputs: &inputs,
+                constraints: &constraints,
+                starts: Some(0),
+                max_evaluations: None,
+                xtol: None,
+                samples: None,
+            },
+            &mut errors,
+        );
+        assert!(checked.problem.is_none());
+        let found = fields(&errors);
+        assert_eq!(found[0].0, "objective");
+        assert_eq!(found[1].0, "inputs[0].parameter");
+        assert_eq!(
+            found[2],
+            (
+                "constraints[0].tolerance",
+                "does not belong to a feasible constraint"
+            )
+        );
+        assert_eq!(
+            found[3],
+            (
+                "constraints[1].output",
+                "an output constraint names its output"
+            )
+        );
+        assert_eq!(
+            found[4],
+            ("constraints[1].relation", "must be \"<=\" or \">=\"")
+        );
+        assert_eq!(
+            found[5],
+            (
+                "constraints[1].value",
+                "an output constraint needs its value"
+            )
+        );
+        assert_eq!(found[6].0, "starts");
+        assert_eq!(found.len(), 7);
+        assert_eq!(checked.constraints, vec![Constraint::Feasible]);
+        assert_eq!(checked.xtol, XTOL);
+    }
+
+    #[test]
+    fn optimize_fills_defaults_and_names_the_problems_fields() {
+        let constraints = [ConstraintSpec {
+            kind: ConstraintKind::Periodic,
+            tolerance: None,
+            output: None,
+            relation: None,
+            value: None,
+        }];
+        let inputs = [InputSpec {
+            parameter: "foot_separation",
+            low: 0.7,
+            high: 1.0,
+        }];
+        let given = Optimize {
+            goal: Goal::Maximize,
+            objective: Some("duration"),
+            inputs: &inputs,
+            constraints: &constraints,
+            starts: None,
+            max_evaluations: None,
+            xtol: None,
+            samples: None,
+        };
+        let mut errors = ValidationErrors::default();
+        let checked = optimize(&paper_input(), &given, &mut errors);
+        assert!(errors.0.is_empty(), "{errors:?}");
+        assert!(checked.problem.is_some());
+        assert_eq!(
+            checked.constraints,
+            vec![Constraint::Periodic {
+                tolerance: PERIODIC_TOLERANCE
+            }]
+        );
+        assert_eq!(checked.starts, Count::OptimizeStarts.or_default(None));
+        assert_eq!(checked.samples, Count::OptimizeSamples.or_default(None));
+
+        // The problem's own refusal (bounds the wrong way round) comes back under its field.
+        let backwards = [InputSpec {
+            parameter: "foot_separation",
+            low: 1.0,
+            high: 0.7,
+        }];
+        let mut errors = ValidationErrors::default();
+        let checked = optimize(
+            &paper_input(),
+            &Optimize {
+                inputs: &backwards,
+                ..given
+            },
+            &mut errors,
+        );
+        assert!(checked.problem.is_none());
+        assert_eq!(errors.0.len(), 1);
+        assert!(errors.0[0].field.starts_with("inputs[0]"), "{errors:?}");
+    }
+}
