@@ -11,6 +11,8 @@ paper's case when nothing is given)::
     s.to_pandas()                        # the trajectory as a DataFrame (needs pandas)
     ds.sweep({"foot_separation": (0.7, 1.4)}, points=15).to_pandas()
     ds.phase_plane(forcing="none")
+    ds.sensitivity(inputs=["foot_separation"]).to_pandas()   # local derivatives, tidy
+    ds.optimize("duration", {"front_force_end": (600, 900)}, constraints=["periodic"])
     ds.Client("http://127.0.0.1:8080").solve(mass=80)   # the same, from a service (needs httpx)
 
 SI units throughout: m, s, kg, N, J, rad (angles from the vertical, counter-clockwise positive).
@@ -22,7 +24,14 @@ from . import _native
 from ._api import PARAMETERS, Local
 from ._client import Client
 from ._errors import Error, InvalidInput, NoDsp, ServiceError
-from ._results import TRAJECTORY_UNITS, PhasePlane, Solution, Sweep
+from ._results import (
+    TRAJECTORY_UNITS,
+    Optimization,
+    PhasePlane,
+    Sensitivity,
+    Solution,
+    Sweep,
+)
 
 __version__: str = _native.__version__
 
@@ -31,19 +40,25 @@ _LOCAL = Local()
 solve = _LOCAL.solve
 sweep = _LOCAL.sweep
 phase_plane = _LOCAL.phase_plane
+sensitivity = _LOCAL.sensitivity
+optimize = _LOCAL.optimize
 
 __all__ = [
     "Client",
     "Error",
     "InvalidInput",
     "NoDsp",
+    "Optimization",
     "PARAMETERS",
     "PhasePlane",
+    "Sensitivity",
     "ServiceError",
     "Solution",
     "Sweep",
     "TRAJECTORY_UNITS",
+    "optimize",
     "phase_plane",
+    "sensitivity",
     "solve",
     "sweep",
 ]

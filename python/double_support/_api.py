@@ -9,7 +9,7 @@ from collections.abc import Mapping
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 from . import _native
-from ._results import PhasePlane, Solution, Sweep
+from ._results import Optimization, PhasePlane, Sensitivity, Solution, Sweep
 
 #: The physical inputs, in the API's order.
 PARAMETERS: Tuple[str, ...] = tuple(p[0] for p in _native.parameters())
@@ -87,12 +87,74 @@ def _periodic(periodic: Any) -> Any:
     return periodic
 
 
+def _ranges(ranges: Any) -> Any:
+    """``ranges`` as the wire's list of range objects.
+
+    Accepted: ``{"foot_separation": (0.7, 0.9)}`` (uniform from low to high),
+    ``{"front_force_end": {"distribution": "normal", "mean": 720, "sd": 20}}``, or the wire's own
+    objects (``{"parameter": ..., "low": ..., "high": ...}``), one or a list.
+    """
+    if ranges is None:
+        return None
+    if isinstance(ranges, Mapping) and "parameter" in ranges:
+        return [dict(ranges)]
+    if isinstance(ranges, Mapping):
+        out: List[Dict[str, Any]] = []
+        for name, spec in ranges.items():
+            if isinstance(spec, Mapping):
+                out.append({"parameter": name, **spec})
+            else:
+                ends = _values(spec)
+                if len(ends) != 2:
+                    raise TypeError(
+                        f"ranges[{name!r}]: give (low, high) or a distribution's mapping, "
+                        f"got {spec!r}"
+                    )
+                out.append({"parameter": name, "low": ends[0], "high": ends[1]})
+        return out
+    return [dict(r) if isinstance(r, Mapping) else r for r in ranges]
+
+
+def _bounds(inputs: Any) -> Any:
+    """The optimiser's ``inputs`` as the wire's list: ``{"foot_separation": (0.7, 1.4)}`` (low,
+    high) or the wire's own objects (``{"parameter": ..., "low": ..., "high": ...}``)."""
+    if inputs is None:
+        return None
+    if isinstance(inputs, Mapping) and "parameter" in inputs:
+        return [dict(inputs)]
+    if isinstance(inputs, Mapping):
+        out: List[Dict[str, Any]] = []
+        for name, spec in inputs.items():
+            if isinstance(spec, Mapping):
+                out.append({"parameter": name, **spec})
+                continue
+            ends = _values(spec)
+            if len(ends) != 2:
+                raise TypeError(f"inputs[{name!r}]: give (low, high), got {spec!r}")
+            out.append({"parameter": name, "low": ends[0], "high": ends[1]})
+        return out
+    return [dict(i) if isinstance(i, Mapping) else i for i in inputs]
+
+
+def _constraints(constraints: Any) -> Any:
+    """The constraints as the wire's objects; ``"feasible"`` and ``"periodic"`` stand for
+    ``{"kind": "feasible"}`` and ``{"kind": "periodic"}``."""
+    if constraints is None:
+        return None
+    if isinstance(constraints, (str, Mapping)):
+        constraints = [constraints]
+    return [
+        {"kind": c} if isinstance(c, str) else (dict(c) if isinstance(c, Mapping) else c)
+        for c in constraints
+    ]
+
+
 def _body(**members: Any) -> Dict[str, Any]:
     return {k: v for k, v in members.items() if v is not None}
 
 
 class Calls:
-    """``solve``, ``sweep`` and ``phase_plane``: each builds the request body and hands it to
+    """``solve``, ``sweep``, ``phase_plane``, ``sensitivity`` and ``optimize``: each builds the request body and hands it to
     ``_run``, which the in-process solver and the HTTP client implement."""
 
     def _run(self, endpoint: str, body: Dict[str, Any]) -> Any:
@@ -335,11 +397,221 @@ class Calls:
         )
         return self._run("phase_plane", body)
 
+    def sensitivity(
+        self,
+        *,
+        method: str = "local",
+        outputs: Optional[Sequence[str]] = None,
+        inputs: Optional[Sequence[str]] = None,
+        derivatives: Optional[str] = None,
+        ranges: Any = None,
+        samples: Optional[int] = None,
+        seed: Optional[int] = None,
+        resamples: Optional[int] = None,
+        gravity: Optional[float] = None,
+        hip_height: Optional[float] = None,
+        mass: Optional[float] = None,
+        foot_separation: Optional[float] = None,
+        theta_rear_start: Optional[float] = None,
+        theta_dot_rear_start: Optional[float] = None,
+        speed_start: Optional[float] = None,
+        theta_front_end: Optional[float] = None,
+        front_force_end: Union[float, str, None] = None,
+        min_normal_force: Optional[float] = None,
+        friction_coefficient: Optional[float] = None,
+        numerics: Optional[Mapping] = None,
+    ) -> Sensitivity:
+        """Which inputs matter (``POST /sensitivity``): local derivatives at the base point, or
+        Sobol indices over the inputs' distributions.
+
+        - ``method``: ``"local"`` (default) or ``"sobol"``.
+        - ``outputs``: the outputs, by name. Default ``duration`` (s), ``force_rear_end``,
+          ``force_rear_min`` (N), ``work_total_positive``, ``work_total_negative``,
+          ``work_total_net`` (J), ``speed_end``, ``speed_mismatch`` (m/s),
+          ``unilateral_margin`` (N), ``friction_margin`` (1); also ``work_combined_positive``,
+          ``work_combined_negative`` (J), ``work_total_positive_per_metre``,
+          ``work_combined_positive_per_metre`` (J/m).
+
+        Local only:
+
+        - ``inputs``: the inputs to differentiate by, by name (``params``' names). Default every
+          continuous input the base point gives.
+        - ``derivatives``: ``"exact"`` (default: the variational equations and the
+          implicit-function theorem) or ``"differences"`` (Richardson-extrapolated central
+          differences, a cross-check).
+
+        Sobol only:
+
+        - ``ranges``: the inputs and their distributions, in each input's unit (required):
+          ``{"foot_separation": (0.75, 0.9)}`` (uniform on ``[low, high]``),
+          ``{"front_force_end": {"distribution": "normal", "mean": 720, "sd": 20}}`` (normal,
+          truncated to ``low``/``high``, by default the input's valid range), or the HTTP API's
+          objects ``{"parameter", "distribution", "low", "high", "mean", "sd"}``.
+        - ``samples``: the base sample ``N``, 8 to 65536. Default 1024. The study solves
+          ``N (d + 2)`` times for ``d`` ranges, at most 300000.
+        - ``seed``: the seed of the scrambled Sobol sequence and of the bootstrap, 0 to
+          4294967295. Default 0.
+        - ``resamples``: bootstrap resamples of the 95 % intervals, 10 to 10000. Default 100.
+
+        The base point (local) or the held inputs (Sobol), the paper's where left out, as in
+        :func:`solve`:
+
+        - ``gravity``: ``g``, m/s^2, >= 0.01 and <= 100. Default 10.
+        - ``hip_height``: ``y0``, m, >= 0.01 and <= 10. Default 1.
+        - ``mass``: ``m``, kg, >= 0.001 and <= 100000. Default 70.
+        - ``foot_separation``: ``L``, m, >= 0.001 and <= 20. Default 0.8.
+        - ``theta_rear_start``: ``θ_Ri``, rad, > -π/2 and < π/2. Default -π/10.
+        - ``theta_dot_rear_start``: ``θ̇_Ri``, rad/s, >= -50 and <= -1e-6. Default -1.0854
+          unless ``speed_start`` is given.
+        - ``speed_start``: ``V_i``, m/s, >= 1e-6 and <= 50. No default.
+        - ``theta_front_end``: ``θ_Ff``, rad, > -π/2 and < π/2. Default π/10.
+        - ``front_force_end``: ``F_iSSP``, N, >= 0 and <= 1e7, or ``"constant_height"``.
+          Default 720.4126.
+        - ``min_normal_force``: ``F_n^min``, N, >= 0 and <= 1e7. Default 0.
+        - ``friction_coefficient``: ``μ``, >= 0 and <= 100. Default 1.
+        - ``numerics``: as in :func:`solve`, for every solve.
+
+        Returns a :class:`Sensitivity`. Raises :class:`InvalidInput` (field names as the HTTP
+        API's: ``ranges[0].low``, ``inputs[1]``), or :class:`NoDsp` when the base point has no
+        DSP (local).
+        """
+        body = _body(
+            params=_params(
+                (
+                    gravity,
+                    hip_height,
+                    mass,
+                    foot_separation,
+                    theta_rear_start,
+                    theta_dot_rear_start,
+                    speed_start,
+                    theta_front_end,
+                    front_force_end,
+                    min_normal_force,
+                    friction_coefficient,
+                )
+            ),
+            numerics=numerics,
+            method=method,
+            outputs=None if outputs is None else list(outputs),
+            inputs=None if inputs is None else list(inputs),
+            derivatives=derivatives,
+            ranges=_ranges(ranges),
+            samples=samples,
+            seed=seed,
+            resamples=resamples,
+        )
+        return self._run("sensitivity", body)
+
+    def optimize(
+        self,
+        objective: Optional[str] = None,
+        inputs: Any = None,
+        *,
+        goal: str = "minimize",
+        constraints: Any = None,
+        starts: int = 4,
+        max_evaluations: int = 2000,
+        xtol: float = 1e-8,
+        samples: int = 201,
+        gravity: Optional[float] = None,
+        hip_height: Optional[float] = None,
+        mass: Optional[float] = None,
+        foot_separation: Optional[float] = None,
+        theta_rear_start: Optional[float] = None,
+        theta_dot_rear_start: Optional[float] = None,
+        speed_start: Optional[float] = None,
+        theta_front_end: Optional[float] = None,
+        front_force_end: Union[float, str, None] = None,
+        min_normal_force: Optional[float] = None,
+        friction_coefficient: Optional[float] = None,
+        numerics: Optional[Mapping] = None,
+    ) -> Optimization:
+        """Minimises or maximises one output over one to six inputs within bounds, subject to
+        constraints (``POST /optimize``): COBYLA from several starts.
+
+        - ``objective``: the output to optimise, by name (required), e.g. ``"duration"`` (s),
+          ``"work_total_positive_per_metre"`` (J/m); the names of :func:`sensitivity`'s
+          ``outputs``.
+        - ``inputs``: one to six inputs and their bounds, in each input's unit:
+          ``{"front_force_end": (600, 900)}`` or the HTTP API's objects
+          ``{"parameter", "low", "high"}``. Each must change the motion; ``low < high`` inside
+          its valid range.
+        - ``goal``: ``"minimize"`` (default) or ``"maximize"``.
+        - ``constraints``: a list of ``"feasible"`` (unilateral contact and friction hold),
+          ``"periodic"`` or ``{"kind": "periodic", "tolerance": 1e-6}`` (``|V_f - V_i|`` at
+          most the tolerance, m/s, > 0; default 1e-6), ``{"kind": "output", "output": name,
+          "relation": "<=" or ">=", "value": v}`` (in the output's unit). None by default.
+        - ``starts``: COBYLA's starts, the base point and Sobol points in the box, 1 to 32.
+          Default 4.
+        - ``max_evaluations``: solves over every start, 10 to 20000, at least 10 per start.
+          Default 2000.
+        - ``xtol``: the step, relative to each input's box, at which a start stops, 1e-12 to
+          0.1. Default 1e-8.
+        - ``samples``: points of the trajectory of the solution at the optimum, 2 to 10001.
+          Default 201.
+
+        The inputs held fixed (and the first start of the varied), the paper's where left out,
+        as in :func:`solve`:
+
+        - ``gravity``: ``g``, m/s^2, >= 0.01 and <= 100. Default 10.
+        - ``hip_height``: ``y0``, m, >= 0.01 and <= 10. Default 1.
+        - ``mass``: ``m``, kg, >= 0.001 and <= 100000. Default 70.
+        - ``foot_separation``: ``L``, m, >= 0.001 and <= 20. Default 0.8.
+        - ``theta_rear_start``: ``θ_Ri``, rad, > -π/2 and < π/2. Default -π/10.
+        - ``theta_dot_rear_start``: ``θ̇_Ri``, rad/s, >= -50 and <= -1e-6. Default -1.0854
+          unless ``speed_start`` is given.
+        - ``speed_start``: ``V_i``, m/s, >= 1e-6 and <= 50. No default.
+        - ``theta_front_end``: ``θ_Ff``, rad, > -π/2 and < π/2. Default π/10.
+        - ``front_force_end``: ``F_iSSP``, N, >= 0 and <= 1e7, or ``"constant_height"``.
+          Default 720.4126.
+        - ``min_normal_force``: ``F_n^min``, N, >= 0 and <= 1e7. Default 0.
+        - ``friction_coefficient``: ``μ``, >= 0 and <= 100. Default 1.
+        - ``numerics``: as in :func:`solve`, for every solve.
+
+        Returns an :class:`Optimization` (``outcome`` ``"infeasible"`` when no point met every
+        constraint). Raises :class:`InvalidInput` (``objective``, ``inputs[0].low``,
+        ``constraints[1].relation``), or :class:`NoDsp` when the optimum found has none.
+        """
+        body = _body(
+            params=_params(
+                (
+                    gravity,
+                    hip_height,
+                    mass,
+                    foot_separation,
+                    theta_rear_start,
+                    theta_dot_rear_start,
+                    speed_start,
+                    theta_front_end,
+                    front_force_end,
+                    min_normal_force,
+                    friction_coefficient,
+                )
+            ),
+            numerics=numerics,
+            goal=goal,
+            objective=objective,
+            inputs=_bounds(inputs),
+            constraints=_constraints(constraints),
+            starts=starts,
+            max_evaluations=max_evaluations,
+            xtol=xtol,
+            samples=samples,
+        )
+        return self._run("optimize", body)
+
 
 class Local(Calls):
     """The calls in this process, on the Rust solver (the GIL released while it runs)."""
 
-    _RESULTS = {"solve": Solution, "sweep": Sweep, "phase_plane": PhasePlane}
+    _RESULTS = {
+        "solve": Solution,
+        "sweep": Sweep,
+        "phase_plane": PhasePlane,
+        "sensitivity": Sensitivity,
+        "optimize": Optimization,
+    }
 
     def _run(self, endpoint: str, body: Dict[str, Any]) -> Any:
         native = getattr(_native, endpoint)(body)

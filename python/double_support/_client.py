@@ -13,10 +13,22 @@ from typing import Any, Dict, List, Optional
 from . import _native
 from ._api import Calls
 from ._errors import InvalidInput, NoDsp, ServiceError
-from ._results import PhasePlane, Solution, Sweep
+from ._results import Optimization, PhasePlane, Sensitivity, Solution, Sweep
 
-_PATHS = {"solve": "/solve", "sweep": "/sweep", "phase_plane": "/phase-plane"}
-_RESULTS = {"solve": Solution, "sweep": Sweep, "phase_plane": PhasePlane}
+_PATHS = {
+    "solve": "/solve",
+    "sweep": "/sweep",
+    "phase_plane": "/phase-plane",
+    "sensitivity": "/sensitivity",
+    "optimize": "/optimize",
+}
+_RESULTS = {
+    "solve": Solution,
+    "sweep": Sweep,
+    "phase_plane": PhasePlane,
+    "sensitivity": Sensitivity,
+    "optimize": Optimization,
+}
 
 
 def _plain(value: Any) -> Any:
@@ -42,9 +54,9 @@ def _non_finite(value: Any, path: str, out: List[Dict[str, str]]) -> None:
 class Client(Calls):
     """The calls against the service at ``url`` (e.g. ``"http://127.0.0.1:8080"``).
 
-    ``solve``, ``sweep`` and ``phase_plane`` take the same arguments as the module's functions
-    and return the same objects; ``InvalidInput`` and ``NoDsp`` are raised for the service's 422
-    problems, :class:`ServiceError` for any other (busy, deadline, ...). ``timeout`` is in
+    ``solve``, ``sweep``, ``phase_plane``, ``sensitivity`` and ``optimize`` take the same
+    arguments as the module's functions and return the same objects; ``InvalidInput`` and
+    ``NoDsp`` are raised for the service's 422 problems, :class:`ServiceError` for any other (busy, deadline, ...). ``timeout`` is in
     seconds. Use it as a context manager, or call ``close()``. Needs httpx.
     """
 

@@ -1,6 +1,6 @@
 """Type stubs of the extension module (Rust, python/src/lib.rs). Each function takes a request
 body as the Python objects ``json.loads`` would make of the HTTP request; the public calls are in
-``double_support`` (``solve``, ``sweep``, ``phase_plane``)."""
+``double_support`` (``solve``, ``sweep``, ``phase_plane``, ``sensitivity``, ``optimize``)."""
 
 from typing import Any, Dict, List, Optional, Tuple
 
@@ -41,6 +41,24 @@ class NativePortrait:
     def response(self) -> Dict[str, Any]: ...
     def inputs(self) -> Dict[str, Any]: ...
 
+class NativeSensitivity:
+    """A ``/sensitivity`` study done."""
+
+    def response(self) -> Dict[str, Any]:
+        """``method``, ``local`` or ``sobol``, ``units``, as the answer's JSON has them."""
+    def warnings(self) -> List[Dict[str, str]]: ...
+    def inputs(self) -> Dict[str, Any]: ...
+
+class NativeOptimum:
+    """An ``/optimize`` problem solved."""
+
+    def response(self) -> Dict[str, Any]:
+        """The answer's parts but ``solution``, ``warnings`` and ``meta``."""
+    def solution(self) -> NativeSolution:
+        """The ``/solve`` answer at the optimum."""
+    def warnings(self) -> List[Dict[str, str]]: ...
+    def inputs(self) -> Dict[str, Any]: ...
+
 def solve(body: Dict[str, Any]) -> NativeSolution:
     """Solves a ``/solve`` body (GIL released); raises ``InvalidInput`` or ``NoDsp``."""
 
@@ -50,8 +68,15 @@ def sweep(body: Dict[str, Any]) -> NativeSweep:
 def phase_plane(body: Dict[str, Any]) -> NativePortrait:
     """Draws a ``/phase-plane`` body (GIL released)."""
 
+def sensitivity(body: Dict[str, Any]) -> NativeSensitivity:
+    """Runs a ``/sensitivity`` body (GIL released); raises ``InvalidInput`` or ``NoDsp``."""
+
+def optimize(body: Dict[str, Any]) -> NativeOptimum:
+    """Runs an ``/optimize`` body (GIL released); raises ``InvalidInput`` or ``NoDsp``."""
+
 def canonical(endpoint: str, body: Dict[str, Any]) -> Dict[str, Any]:
-    """The complete request of a body for ``"solve"``, ``"sweep"`` or ``"phase_plane"``."""
+    """The complete request of a body for ``"solve"``, ``"sweep"``, ``"phase_plane"``,
+    ``"sensitivity"`` or ``"optimize"``."""
 
 def bench_solve(body: Dict[str, Any], repeats: int, duration_only: bool = False) -> float:
     """Seconds per solve of a ``/solve`` body, the solver looped in Rust (``python/bench.py``);

@@ -7,6 +7,7 @@ their JSON names, arrays as numpy arrays, tables as pandas DataFrames.
 
 from __future__ import annotations
 
+import math
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
@@ -501,3 +502,332 @@ class PhasePlane:
 
     def __repr__(self) -> str:
         return f"<PhasePlane trajectories={len(self._raw()['trajectories'])}>"
+
+
+#: The columns of a local sensitivity table, as the answer's rows and the CSV have them.
+LOCAL_COLUMNS: Tuple[str, ...] = (
+    "input",
+    "output",
+    "input_value",
+    "output_value",
+    "derivative",
+    "error",
+    "derivative_unit",
+    "elasticity",
+    "elasticity_error",
+    "derivation",
+)
+#: The columns of a Sobol table.
+SOBOL_COLUMNS: Tuple[str, ...] = (
+    "input",
+    "output",
+    "first",
+    "first_low",
+    "first_high",
+    "total",
+    "total_low",
+    "total_high",
+)
+
+
+class _Study:
+    """What the study results share: the answer's parts, the warnings and the complete request,
+    from the extension or from a service's JSON."""
+
+    __slots__ = ("_native", "_wire", "_inputs", "_response", "_cache")
+
+    def __init__(
+        self,
+        native: Any = None,
+        wire: Optional[Dict[str, Any]] = None,
+        inputs: Optional[Dict[str, Any]] = None,
+    ) -> None:
+        self._native = native
+        self._wire = wire
+        self._inputs = inputs
+        self._response: Optional[Dict[str, Any]] = None
+        self._cache: Dict[str, Any] = {}
+
+    def _raw(self) -> Dict[str, Any]:
+        if self._response is None:
+            self._response = self._native.response() if self._native is not None else self._wire
+        return self._response  # type: ignore[return-value]
+
+    @property
+    def units(self) -> Dict[str, str]:
+        """The unit of each fixed-unit quantity of the answer, by its dotted path."""
+        return dict(self._raw()["units"])
+
+    @property
+    def warnings(self) -> List[Dict[str, str]]:
+        """What the service warns about in ``params`` (valid inputs that are probably not what
+        was meant), each ``{code, field, message}``; an empty list when none."""
+        if "warnings" not in self._cache:
+            self._cache["warnings"] = (
+                self._native.warnings()
+                if self._native is not None
+                else list(self._wire.get("warnings", []))  # type: ignore[union-attr]
+            )
+        return self._cache["warnings"]
+
+    @property
+    def request(self) -> Dict[str, Any]:
+        """The complete request, every default filled in, as a request body."""
+        if "request" not in self._cache:
+            self._cache["request"] = (
+                self._native.inputs() if self._native is not None else self._inputs
+            )
+        return self._cache["request"]
+
+
+class Sensitivity(_Study):
+    """Which inputs matter: the answer to ``sensitivity()`` (``POST /sensitivity``).
+
+    - ``method``: ``"local"`` or ``"sobol"``.
+    - ``local`` (for ``"local"``, else None): ``duration`` (s, at the base point), ``rows``,
+      ``solves``, ``integrations``. Each row: ``input``, ``output``, ``input_value`` and
+      ``output_value`` (in their units), ``derivative`` and its ``error`` (in
+      ``derivative_unit``, the output's unit per the input's), ``elasticity`` and
+      ``elasticity_error`` (dimensionless; absent where the input or output is 0),
+      ``derivation`` (``variational``, ``kink`` or ``differences``).
+    - ``sobol`` (for ``"sobol"``, else None): ``samples``, ``seed``, ``evaluations``,
+      ``failed_evaluations``, ``rows_used``, ``rows_left_out``, ``outputs`` (each output's
+      ``mean``, ``variance`` in its unit squared, ``constant``) and ``rows``: ``first`` and
+      ``total`` indices with their 95 % bootstrap intervals (``first_low`` … ``total_high``).
+    - ``rows``: the rows of either; ``to_pandas()``: them as a tidy table, one row per
+      input × output.
+    - ``units``, ``warnings`` (of ``params``) and ``inputs`` (the complete request, every
+      default filled in; also ``request``).
+    """
+
+    __slots__ = ()
+
+    @property
+    def method(self) -> str:
+        """``"local"`` or ``"sobol"``."""
+        return self._raw()["method"]
+
+    @property
+    def local(self) -> Optional[Dict[str, Any]]:
+        """The local answer (``duration``, ``rows``, ``solves``, ``integrations``), or None."""
+        return self._raw().get("local")
+
+    @property
+    def sobol(self) -> Optional[Dict[str, Any]]:
+        """The Sobol answer (counts, ``outputs``, ``rows``), or None."""
+        return self._raw().get("sobol")
+
+    @property
+    def rows(self) -> List[Dict[str, Any]]:
+        """One dict per input × output, input-major (Sobol: the outputs that vary)."""
+        part = self.local if self.method == "local" else self.sobol
+        return list(part["rows"])  # type: ignore[index]
+
+    @property
+    def inputs(self) -> Dict[str, Any]:
+        """The complete request, every default filled in (as ``request``)."""
+        return self.request
+
+    def to_pandas(self) -> Any:
+        """The rows as a DataFrame, one row per input × output, in the answer's order, with the
+        columns of its CSV form: local ``input, output, input_value, output_value, derivative,
+        error, derivative_unit, elasticity, elasticity_error, derivation`` (NaN where an
+        elasticity is absent); Sobol ``input, output, first, first_low, first_high, total,
+        total_low, total_high``. ``df.attrs["units"]`` has the fixed units. Needs pandas."""
+        pd = _pandas()
+        names = LOCAL_COLUMNS if self.method == "local" else SOBOL_COLUMNS
+        rows = self.rows
+        frame = pd.DataFrame({n: [r.get(n) for r in rows] for n in names}, columns=list(names))
+        if self.method == "local":
+            for n in ("elasticity", "elasticity_error"):
+                frame[n] = frame[n].astype("float64")
+            frame.attrs["units"] = {"elasticity": "1", "elasticity_error": "1"}
+        else:
+            frame.attrs["units"] = {n: "1" for n in SOBOL_COLUMNS[2:]}
+        return frame
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The answer as the HTTP API writes it, without ``units``, ``warnings`` and ``meta``."""
+        return {k: v for k, v in self._raw().items() if k not in ("meta", "units", "warnings")}
+
+    def __repr__(self) -> str:
+        return f"<Sensitivity method={self.method!r} rows={len(self.rows)}>"
+
+
+class Optimization(_Study):
+    """An optimum: the answer to ``optimize()`` (``POST /optimize``).
+
+    - ``outcome``: ``"optimal"`` or ``"infeasible"``; ``infeasible``: for the latter, the
+      ``constraint`` no point met and its best ``margin`` (negative), else None.
+    - ``goal``; ``objective``: ``{output, value, unit}`` at the answer.
+    - ``inputs``: the inputs at the answer, each ``{parameter, value, at_bound}`` (in its unit,
+      ``units["inputs.<name>"]``).
+    - ``constraints``: each ``{name, value, margin, met}`` at the answer (``feasible`` as its two
+      parts).
+    - ``iterations`` (of the start that found the answer), ``evaluations`` (solves in all),
+      ``stop`` (``{reason, description}``), ``starts`` (each ``from``, ``to``, ``objective``,
+      ``feasible``, ``evaluations``, ``stop``), ``path`` (every evaluation, columnar).
+    - ``solution``: the :class:`Solution` at the optimum (its ``inputs`` the ``solve()``
+      request that gives it, its ``warnings`` the optimum's own).
+    - ``warnings`` (of the fixed ``params``), ``units``, ``request`` (the complete request,
+      every default filled in).
+    - ``to_pandas(part)``: ``"starts"`` (default), ``"path"``, ``"optimum"`` or
+      ``"constraints"`` as a DataFrame.
+    """
+
+    __slots__ = ()
+
+    def _get(self, name: str) -> Any:
+        return self._raw().get(name)
+
+    @property
+    def outcome(self) -> str:
+        """``"optimal"`` or ``"infeasible"``."""
+        return self._get("outcome")
+
+    @property
+    def infeasible(self) -> Optional[Dict[str, Any]]:
+        """For ``"infeasible"``: ``constraint`` and its best ``margin``; else None."""
+        return self._get("infeasible")
+
+    @property
+    def goal(self) -> str:
+        """``"minimize"`` or ``"maximize"``."""
+        return self._get("goal")
+
+    @property
+    def objective(self) -> Dict[str, Any]:
+        """``output``, its ``value`` at the answer and its ``unit``."""
+        return self._get("objective")
+
+    @property
+    def inputs(self) -> List[Dict[str, Any]]:
+        """The inputs at the answer: ``parameter``, ``value`` (in its unit), ``at_bound``."""
+        return self._get("inputs")
+
+    @property
+    def constraints(self) -> List[Dict[str, Any]]:
+        """Every constraint at the answer: ``name``, ``value``, ``margin`` (in the value's unit;
+        negative by how much it is missed), ``met``."""
+        return self._get("constraints")
+
+    @property
+    def iterations(self) -> int:
+        """COBYLA's iterations of the start that found the answer (one solve each)."""
+        return self._get("iterations")
+
+    @property
+    def evaluations(self) -> int:
+        """Solves over every start."""
+        return self._get("evaluations")
+
+    @property
+    def stop(self) -> Dict[str, str]:
+        """Why that start stopped: ``reason`` and ``description``."""
+        return self._get("stop")
+
+    @property
+    def starts(self) -> List[Dict[str, Any]]:
+        """Every start: ``from``, ``to`` (inputs in order), ``objective`` (absent without a
+        DSP), ``feasible``, ``evaluations``, ``stop``."""
+        return self._get("starts")
+
+    @property
+    def path(self) -> Dict[str, List[Any]]:
+        """Every evaluation in order, columnar: ``start``, ``inputs`` (one list per evaluation),
+        ``objective`` (None without a DSP), ``feasible``."""
+        return self._get("path")
+
+    @property
+    def solution(self) -> Solution:
+        """The :class:`Solution` at the optimum."""
+        if "solution" not in self._cache:
+            if self._native is not None:
+                self._cache["solution"] = Solution(native=self._native.solution())
+            else:
+                wire = self._wire["solution"]  # type: ignore[index]
+                self._cache["solution"] = Solution(wire=wire, inputs=wire.get("inputs"))
+        return self._cache["solution"]
+
+    def _names(self) -> List[str]:
+        return [i["parameter"] for i in self.inputs]
+
+    def to_pandas(self, part: str = "starts") -> Any:
+        """A part of the answer as a DataFrame (``df.attrs["units"]`` has the units). Needs
+        pandas.
+
+        - ``"starts"``: one row per start: ``start``, ``from.<input>`` and ``to.<input>`` for
+          each input (in its unit), ``objective`` (NaN without a DSP), ``feasible``,
+          ``evaluations``, ``stop`` (its reason).
+        - ``"path"``: one row per evaluation: ``evaluation``, ``start``, each input by name,
+          ``objective``, ``feasible``.
+        - ``"optimum"``: one row per input at the answer: ``parameter``, ``value``, ``unit``,
+          ``at_bound``.
+        - ``"constraints"``: one row per constraint at the answer: ``name``, ``value``,
+          ``margin``, ``met``.
+        """
+        pd = _pandas()
+        names = self._names()
+        units = self.units
+        input_units = {n: units.get(f"inputs.{n}") for n in names}
+        objective_unit = units.get("objective.value")
+        if part == "starts":
+            starts = self.starts
+            columns: Dict[str, List[Any]] = {"start": list(range(len(starts)))}
+            for k, n in enumerate(names):
+                columns[f"from.{n}"] = [s["from"][k] for s in starts]
+            for k, n in enumerate(names):
+                columns[f"to.{n}"] = [s["to"][k] for s in starts]
+            columns["objective"] = [s.get("objective", math.nan) for s in starts]
+            columns["feasible"] = [s["feasible"] for s in starts]
+            columns["evaluations"] = [s["evaluations"] for s in starts]
+            columns["stop"] = [s["stop"]["reason"] for s in starts]
+            frame = pd.DataFrame(columns)
+            frame.attrs["units"] = {
+                **{f"from.{n}": u for n, u in input_units.items()},
+                **{f"to.{n}": u for n, u in input_units.items()},
+                "objective": objective_unit,
+            }
+        elif part == "path":
+            path = self.path
+            columns = {"evaluation": list(range(len(path["start"]))), "start": list(path["start"])}
+            for k, n in enumerate(names):
+                columns[n] = [x[k] for x in path["inputs"]]
+            columns["objective"] = [math.nan if v is None else v for v in path["objective"]]
+            columns["feasible"] = list(path["feasible"])
+            frame = pd.DataFrame(columns)
+            frame.attrs["units"] = {**input_units, "objective": objective_unit}
+        elif part == "optimum":
+            frame = pd.DataFrame(
+                {
+                    "parameter": names,
+                    "value": [i["value"] for i in self.inputs],
+                    "unit": [input_units[n] for n in names],
+                    "at_bound": [i["at_bound"] for i in self.inputs],
+                }
+            )
+            frame.attrs["units"] = dict(input_units)
+        elif part == "constraints":
+            frame = pd.DataFrame(
+                {k: [c[k] for c in self.constraints] for k in ("name", "value", "margin", "met")},
+                columns=["name", "value", "margin", "met"],
+            )
+            frame.attrs["units"] = {}
+        else:
+            raise ValueError(
+                f"part must be 'starts', 'path', 'optimum' or 'constraints', got {part!r}"
+            )
+        return frame
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The answer as the HTTP API writes it, without ``solution`` (see ``solution``),
+        ``units``, ``warnings`` and ``meta``."""
+        return {
+            k: v
+            for k, v in self._raw().items()
+            if k not in ("meta", "units", "warnings", "solution")
+        }
+
+    def __repr__(self) -> str:
+        o = self.objective
+        return f"<Optimization {self.outcome} {o['output']}={o['value']!r} {o['unit']}>"

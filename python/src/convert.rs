@@ -6,8 +6,13 @@ use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict, PyList};
 
+use double_support_solver::optimize::{Optimum, Outcome as OptimizeOutcome, Stop, Variable};
 use double_support_solver::phase_plane::{EquilibriumKind, Outcome, Portrait};
+use double_support_solver::requests;
+use double_support_solver::sensitivity::{self, Derivation};
+use double_support_solver::sobol::{SobolResult, SobolStudy};
 use double_support_solver::solution::{self, Leg};
+use double_support_solver::study::Output;
 use double_support_solver::sweep::SweepPoint;
 use double_support_solver::{Sample, Solution, TrialEnd};
 
@@ -307,5 +312,237 @@ pub fn portrait<'py>(py: Python<'py>, p: &Portrait) -> Dict<'py> {
         equilibria.append(item)?;
     }
     d.set_item(intern!(py, "equilibria"), equilibria)?;
+    Ok(d)
+}
+
+/// `local` of a `/sensitivity` answer: `duration`, `rows` (one per input × output, input-major),
+/// `solves`, `integrations`.
+pub fn local_answer<'py>(py: Python<'py>, local: &sensitivity::Local) -> Dict<'py> {
+    let rows = PyList::empty(py);
+    for e in &local.entries {
+        let x = local
+            .inputs
+            .iter()
+            .find(|(p, _)| *p == e.input)
+            .map_or(0.0, |(_, v)| *v);
+        let y = local
+            .outputs
+            .iter()
+            .find(|(o, _)| *o == e.output)
+            .map_or(0.0, |(_, v)| *v);
+        let r = PyDict::new(py);
+        r.set_item("input", e.input.name())?;
+        r.set_item("output", e.output.name())?;
+        r.set_item("input_value", x)?;
+        r.set_item("output_value", y)?;
+        r.set_item("derivative", e.derivative)?;
+        r.set_item("error", e.error)?;
+        r.set_item(
+            "derivative_unit",
+            requests::derivative_unit(e.output, e.input),
+        )?;
+        // Absent where `x` or `y` is zero, as the answer leaves it out.
+        if let Some(v) = e.elasticity {
+            r.set_item("elasticity", v)?;
+        }
+        if let Some(v) = e.elasticity_error {
+            r.set_item("elasticity_error", v)?;
+        }
+        r.set_item(
+            "derivation",
+            match e.derivation {
+                Derivation::Variational => "variational",
+                Derivation::Kink => "kink",
+                Derivation::Differences => "differences",
+            },
+        )?;
+        rows.append(r)?;
+    }
+    let d = PyDict::new(py);
+    d.set_item("duration", local.base.duration)?;
+    d.set_item("rows", rows)?;
+    d.set_item("solves", local.solves)?;
+    d.set_item("integrations", local.integrations)?;
+    Ok(d)
+}
+
+/// `sobol` of a `/sensitivity` answer: the design's counts, each output's mean and variance, and
+/// one row per input × output that varies, input-major.
+pub fn sobol_answer<'py>(
+    py: Python<'py>,
+    study: &SobolStudy,
+    seed: u32,
+    result: &SobolResult,
+) -> Dict<'py> {
+    let outputs = PyList::empty(py);
+    for o in &result.outputs {
+        let d = PyDict::new(py);
+        d.set_item("output", o.output.name())?;
+        d.set_item("mean", o.mean)?;
+        d.set_item("variance", o.variance)?;
+        d.set_item("constant", o.indices.is_none())?;
+        outputs.append(d)?;
+    }
+    let rows = PyList::empty(py);
+    for (k, input) in study.inputs().iter().enumerate() {
+        for o in &result.outputs {
+            if let Some(indices) = &o.indices {
+                let ix = indices[k];
+                let r = PyDict::new(py);
+                r.set_item("input", input.parameter.name())?;
+                r.set_item("output", o.output.name())?;
+                r.set_item("first", ix.first)?;
+                r.set_item("first_low", ix.first_interval.0)?;
+                r.set_item("first_high", ix.first_interval.1)?;
+                r.set_item("total", ix.total)?;
+                r.set_item("total_low", ix.total_interval.0)?;
+                r.set_item("total_high", ix.total_interval.1)?;
+                rows.append(r)?;
+            }
+        }
+    }
+    let d = PyDict::new(py);
+    d.set_item("samples", study.samples())?;
+    d.set_item("seed", seed)?;
+    d.set_item("evaluations", result.evaluations)?;
+    d.set_item("failed_evaluations", result.failed_evaluations)?;
+    d.set_item("rows_used", result.rows_used)?;
+    d.set_item("rows_left_out", result.rows_left_out)?;
+    d.set_item("outputs", outputs)?;
+    d.set_item("rows", rows)?;
+    Ok(d)
+}
+
+/// The `units` of a `/sensitivity` answer.
+pub fn sensitivity_units<'py>(py: Python<'py>, sobol: bool) -> Dict<'py> {
+    let d = PyDict::new(py);
+    if sobol {
+        for field in [
+            "first",
+            "first_low",
+            "first_high",
+            "total",
+            "total_low",
+            "total_high",
+        ] {
+            d.set_item(format!("sobol.rows.{field}"), "1")?;
+        }
+    } else {
+        d.set_item("local.duration", "s")?;
+        d.set_item("local.rows.elasticity", "1")?;
+        d.set_item("local.rows.elasticity_error", "1")?;
+    }
+    Ok(d)
+}
+
+/// A start's `stop`: `{reason, description}`.
+fn stop<'py>(py: Python<'py>, s: Stop) -> Dict<'py> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "reason",
+        match s {
+            Stop::StepTolerance => "step_tolerance",
+            Stop::ObjectiveTolerance => "objective_tolerance",
+            Stop::EvaluationBudget => "evaluation_budget",
+            Stop::Roundoff => "roundoff",
+            Stop::Failed => "failed",
+            Stop::Deadline => "deadline",
+        },
+    )?;
+    d.set_item("description", s.describe())?;
+    Ok(d)
+}
+
+/// An `/optimize` answer but its `solution` (an object of its own), `warnings` and `meta`:
+/// `outcome`, `infeasible`, `goal`, `objective`, `inputs`, `constraints`, `iterations`,
+/// `evaluations`, `stop`, `starts`, `path` and `units`.
+pub fn optimum<'py>(
+    py: Python<'py>,
+    o: &Optimum,
+    maximize: bool,
+    objective: Output,
+    variables: &[Variable],
+) -> Dict<'py> {
+    let d = PyDict::new(py);
+    match &o.outcome {
+        OptimizeOutcome::Optimal => d.set_item("outcome", "optimal")?,
+        OptimizeOutcome::Infeasible { constraint, margin } => {
+            d.set_item("outcome", "infeasible")?;
+            let i = PyDict::new(py);
+            i.set_item("constraint", constraint)?;
+            i.set_item("margin", *margin)?;
+            d.set_item("infeasible", i)?;
+        }
+    }
+    d.set_item("goal", if maximize { "maximize" } else { "minimize" })?;
+    let value = PyDict::new(py);
+    value.set_item("output", objective.name())?;
+    value.set_item("value", o.objective)?;
+    value.set_item("unit", requests::output_unit(objective))?;
+    d.set_item("objective", value)?;
+    let inputs = PyList::empty(py);
+    for ((p, x), v) in o.inputs.iter().zip(variables) {
+        let i = PyDict::new(py);
+        i.set_item("parameter", p.name())?;
+        i.set_item("value", *x)?;
+        i.set_item(
+            "at_bound",
+            (x - v.low).abs() <= 1e-9 * (v.high - v.low)
+                || (v.high - x).abs() <= 1e-9 * (v.high - v.low),
+        )?;
+        inputs.append(i)?;
+    }
+    d.set_item("inputs", inputs)?;
+    let constraints = PyList::empty(py);
+    for c in &o.constraints {
+        let a = PyDict::new(py);
+        a.set_item("name", &c.name)?;
+        a.set_item("value", c.value)?;
+        a.set_item("margin", c.margin)?;
+        a.set_item("met", c.met)?;
+        constraints.append(a)?;
+    }
+    d.set_item("constraints", constraints)?;
+    d.set_item("iterations", o.iterations)?;
+    d.set_item("evaluations", o.evaluations)?;
+    d.set_item("stop", stop(py, o.stop)?)?;
+    let starts = PyList::empty(py);
+    for s in &o.starts {
+        let a = PyDict::new(py);
+        a.set_item("from", &s.from)?;
+        a.set_item("to", &s.to)?;
+        if let Some(v) = s.objective {
+            a.set_item("objective", v)?;
+        }
+        a.set_item("feasible", s.feasible)?;
+        a.set_item("evaluations", s.evaluations)?;
+        a.set_item("stop", stop(py, s.stop)?)?;
+        starts.append(a)?;
+    }
+    d.set_item("starts", starts)?;
+    let path = PyDict::new(py);
+    path.set_item("start", o.path.iter().map(|p| p.start).collect::<Vec<_>>())?;
+    path.set_item(
+        "inputs",
+        o.path.iter().map(|p| p.inputs.clone()).collect::<Vec<_>>(),
+    )?;
+    path.set_item(
+        "objective",
+        o.path.iter().map(|p| p.objective).collect::<Vec<_>>(),
+    )?;
+    path.set_item(
+        "feasible",
+        o.path.iter().map(|p| p.feasible).collect::<Vec<_>>(),
+    )?;
+    d.set_item("path", path)?;
+    let units = PyDict::new(py);
+    units.set_item("objective.value", requests::output_unit(objective))?;
+    for v in variables {
+        units.set_item(
+            format!("inputs.{}", v.parameter.name()),
+            requests::input_unit(v.parameter),
+        )?;
+    }
+    d.set_item("units", units)?;
     Ok(d)
 }

@@ -127,8 +127,16 @@ fn unexpected(value: &Bound<'_, PyAny>) -> String {
     }
 }
 
-/// The request fields that are lists.
-const LIST_FIELDS: [&str; 3] = ["vary", "values", "points"];
+/// The request fields that are lists (of numbers, names or objects), as `api::decode` has them.
+const LIST_FIELDS: [&str; 7] = [
+    "vary",
+    "values",
+    "points",
+    "outputs",
+    "inputs",
+    "ranges",
+    "constraints",
+];
 
 /// A list where the contract has none (serde would read it as a struct's fields in order), a
 /// sweep axis that is not an object, or a list or object inside a list of numbers: the service
@@ -175,7 +183,11 @@ pub fn check_arrays(value: &Bound<'_, PyAny>, path: &str, key: Option<&str>) -> 
         let field = format!("{path}[{i}]");
         let object = item.is_instance_of::<PyDict>();
         match key {
-            Some("vary" | "points") if object => check_arrays(&item, &field, None)?,
+            // Lists of objects: sweep axes and points, Sobol ranges, optimiser constraints and
+            // inputs (the optimiser's inputs are objects, the local study's names).
+            Some("vary" | "points" | "ranges" | "constraints" | "inputs") if object => {
+                check_arrays(&item, &field, None)?
+            }
             Some("vary") => return Err(at(&field, "invalid type, expected an axis object")),
             Some("points") => return Err(at(&field, "invalid type, expected a params object")),
             _ if object || is_list(&item) => {
@@ -275,12 +287,24 @@ pub fn required_number(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<f64> {
 
 /// A whole number `>= 0` (`None` when absent or null).
 pub fn count(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<Option<usize>> {
-    const EXPECTED: &str = "a whole number >= 0";
+    whole(path, value, "a whole number >= 0", usize::MAX as u64)
+        .map(|n| n.map(|n| usize::try_from(n).unwrap_or(usize::MAX)))
+}
+
+/// A whole number from 0 to `u32::MAX` (`None` when absent or null), refused in serde's words
+/// for a `u32`, which the service leaves as they are.
+pub fn unsigned32(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<Option<u32>> {
+    whole(path, value, "u32", u64::from(u32::MAX))
+        .map(|n| n.map(|n| u32::try_from(n).unwrap_or(u32::MAX)))
+}
+
+/// A whole number from 0 to `max`, refused as `expected` when not.
+fn whole(path: &Path, value: &Bound<'_, PyAny>, expected: &str, max: u64) -> Decoded<Option<u64>> {
     if value.is_none() {
         return Ok(None);
     }
     if value.is_instance_of::<PyBool>() {
-        return Err(path.invalid_type(value, EXPECTED));
+        return Err(path.invalid_type(value, expected));
     }
     // A whole number written with a fraction (`201.0`) is a whole number, as JSON Schema's
     // `integer` and the service read it.
@@ -288,21 +312,24 @@ pub fn count(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<Option<usize>> {
         && let Ok(f) = value.extract::<f64>()
         && f.fract() == 0.0
         && (0.0..9_007_199_254_740_992.0).contains(&f)
+        && f as u64 <= max
     {
-        return Ok(Some(f as usize));
+        return Ok(Some(f as u64));
     }
     if value.is_instance_of::<PyInt>() || value.hasattr("__index__").unwrap_or(false) {
         let index = value.call_method0("__index__").unwrap_or(value.clone());
         if let Ok(n) = index.extract::<u64>() {
-            return usize::try_from(n).map(Some).map_err(|_| {
-                path.error(format!("invalid value: integer `{n}`, expected {EXPECTED}"))
-            });
+            return if n <= max {
+                Ok(Some(n))
+            } else {
+                Err(path.error(format!("invalid value: integer `{n}`, expected {expected}")))
+            };
         }
         if let Ok(i) = index.extract::<i64>() {
-            return Err(path.error(format!("invalid value: integer `{i}`, expected {EXPECTED}")));
+            return Err(path.error(format!("invalid value: integer `{i}`, expected {expected}")));
         }
     }
-    Err(path.invalid_type(value, EXPECTED))
+    Err(path.invalid_type(value, expected))
 }
 
 /// A whole number that must be there.
@@ -346,6 +373,33 @@ pub fn choice(path: &Path, value: &Bound<'_, PyAny>, names: &[&str]) -> Decoded<
             "unknown variant `{text}`, expected {}",
             one_of(names)
         )))
+    }
+}
+
+/// One of the named strings of an enumeration that has a default: null is a wrong type.
+pub fn required_choice(path: &Path, value: &Bound<'_, PyAny>, names: &[&str]) -> Decoded<String> {
+    choice(path, value, names)?
+        .ok_or_else(|| path.invalid_type(value, "one of the documented strings"))
+}
+
+/// A list that has a default: null is a wrong type.
+pub fn required_list<'py>(
+    path: &Path,
+    value: &Bound<'py, PyAny>,
+) -> Decoded<Vec<Bound<'py, PyAny>>> {
+    list(path, value)?.ok_or_else(|| path.invalid_type(value, "a sequence"))
+}
+
+/// A list of strings (`None` when absent or null).
+pub fn strings(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<Option<Vec<String>>> {
+    match list(path, value)? {
+        None => Ok(None),
+        Some(items) => items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| string(&path.index(i), v))
+            .collect::<Decoded<Vec<_>>>()
+            .map(Some),
     }
 }
 

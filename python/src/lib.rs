@@ -10,12 +10,14 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyByteArray, PyDict, PyList, PyType};
 
+use double_support_solver::optimize::{self as solver_optimize, Optimum};
 use double_support_solver::params::{Parameter, Setting};
 use double_support_solver::phase_plane::{Forcing, Portrait, portrait};
 use double_support_solver::sweep::SweepPoint;
 use double_support_solver::warnings;
 use double_support_solver::{Deadline, Model, Sample, Solution, SolveError, SolveOptions};
 use double_support_solver::{periodic, shooting, solve as solver_solve, sweep as solver_sweep};
+use double_support_solver::{requests, sensitivity, sobol};
 
 mod convert;
 mod decode;
@@ -337,8 +339,160 @@ fn phase_plane(py: Python<'_>, body: &Bound<'_, PyAny>) -> PyResult<NativePortra
     Ok(NativePortrait { request, portrait })
 }
 
+/// A `/sensitivity` study done.
+#[pyclass(frozen, module = "double_support._native")]
+struct NativeSensitivity {
+    request: request::Sensitivity,
+    answer: StudyAnswer,
+}
+
+/// What a study gave.
+enum StudyAnswer {
+    Local(Box<sensitivity::Local>),
+    Sobol(sobol::SobolResult),
+}
+
+#[pymethods]
+impl NativeSensitivity {
+    /// The answer's parts: `method`, `local` or `sobol`, `units`.
+    fn response<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        match (&self.answer, self.request.study()) {
+            (StudyAnswer::Local(local), _) => {
+                d.set_item("method", "local")?;
+                d.set_item("local", convert::local_answer(py, local)?)?;
+                d.set_item("units", convert::sensitivity_units(py, false)?)?;
+            }
+            (StudyAnswer::Sobol(result), requests::SensitivityStudy::Sobol(study)) => {
+                d.set_item("method", "sobol")?;
+                let seed = self.request.checked.seed.unwrap_or(requests::SEED);
+                d.set_item("sobol", convert::sobol_answer(py, study, seed, result)?)?;
+                d.set_item("units", convert::sensitivity_units(py, true)?)?;
+            }
+            (StudyAnswer::Sobol(_), requests::SensitivityStudy::Local(..)) => {
+                unreachable!("a Sobol answer comes of a Sobol study")
+            }
+        }
+        Ok(d)
+    }
+
+    /// What the service warns about in the base point's inputs: `[{code, field, message}]`.
+    fn warnings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let found = warnings::of_inputs(&self.request.input, &self.request.params);
+        convert::warnings(py, &found)
+    }
+
+    /// The request with every default filled in.
+    fn inputs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.request.canonical(py)
+    }
+}
+
+/// Runs a `/sensitivity` body: local derivatives or Sobol indices (GIL released; the Sobol
+/// design's solves in parallel on the solver's threads).
+#[pyfunction(name = "sensitivity")]
+fn sensitivity_study(py: Python<'_>, body: &Bound<'_, PyAny>) -> PyResult<NativeSensitivity> {
+    let request = request::prepare_sensitivity(body).map_err(|e| invalid_input(py, e))?;
+    let numerics = request.numerics;
+    let answer = py
+        .detach(|| match request.study() {
+            requests::SensitivityStudy::Local(study, method) => {
+                sensitivity::local(study, &numerics, *method, Deadline::default())
+                    .map(|l| StudyAnswer::Local(Box::new(l)))
+            }
+            requests::SensitivityStudy::Sobol(study) => {
+                sobol::sobol(study, &numerics, Deadline::default()).map(StudyAnswer::Sobol)
+            }
+        })
+        .map_err(|e| solve_error(py, e))?;
+    Ok(NativeSensitivity { request, answer })
+}
+
+/// An `/optimize` problem solved.
+#[pyclass(frozen, module = "double_support._native")]
+struct NativeOptimum {
+    request: request::Optimize,
+    optimum: Optimum,
+    /// The `/solve` answer at the optimum.
+    solution: Py<NativeSolution>,
+}
+
+#[pymethods]
+impl NativeOptimum {
+    /// The answer's parts but `solution`, `warnings` and `meta`.
+    fn response<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        convert::optimum(
+            py,
+            &self.optimum,
+            self.request.maximize,
+            self.request.objective(),
+            &self.request.checked.variables,
+        )
+    }
+
+    /// The solution at the optimum, as `solve()` returns it (its `inputs` the `/solve` request
+    /// that gives it).
+    fn solution(&self, py: Python<'_>) -> Py<NativeSolution> {
+        self.solution.clone_ref(py)
+    }
+
+    /// What the service warns about in the fixed inputs: `[{code, field, message}]` (the
+    /// optimum's own are the solution's).
+    fn warnings<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
+        let found = warnings::of_inputs(&self.request.input, &self.request.params);
+        convert::warnings(py, &found)
+    }
+
+    /// The request with every default filled in.
+    fn inputs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.request.canonical(py)
+    }
+}
+
+/// Runs an `/optimize` body: COBYLA from every start (GIL released), then the full solution at
+/// the optimum.
+#[pyfunction]
+fn optimize(py: Python<'_>, body: &Bound<'_, PyAny>) -> PyResult<NativeOptimum> {
+    let request = request::prepare_optimize(body).map_err(|e| invalid_input(py, e))?;
+    let options = SolveOptions {
+        samples: request.checked.samples,
+        epsilon_curve: 0,
+    };
+    let optimum = py
+        .detach(|| {
+            solver_optimize::optimize(
+                request.problem(),
+                &request.numerics,
+                options,
+                Deadline::default(),
+            )
+        })
+        .map_err(|e| solve_error(py, e))?;
+    let mut input = request.input;
+    for (p, x) in &optimum.inputs {
+        p.set(&mut input, *x);
+    }
+    let solution = NativeSolution {
+        request: request::Solve {
+            input,
+            numerics_input: request.numerics_input,
+            params: optimum.solution.params,
+            numerics: request.numerics,
+            options,
+            periodic: None,
+        },
+        solution: optimum.solution.clone(),
+        periodic: None,
+    };
+    Ok(NativeOptimum {
+        solution: Py::new(py, solution)?,
+        request,
+        optimum,
+    })
+}
+
 /// The complete request (every default filled in) of a body for `endpoint` (`solve`, `sweep`
-/// or `phase_plane`), without running it.
+/// `phase_plane`, `sensitivity` or `optimize`), without running it.
 #[pyfunction]
 fn canonical<'py>(
     py: Python<'py>,
@@ -350,6 +504,12 @@ fn canonical<'py>(
         "solve" => request::prepare_solve(body).map_err(refused)?.canonical(py),
         "sweep" => request::prepare_sweep(body).map_err(refused)?.canonical(py),
         "phase_plane" => request::prepare_phase_plane(body)
+            .map_err(refused)?
+            .canonical(py),
+        "sensitivity" => request::prepare_sensitivity(body)
+            .map_err(refused)?
+            .canonical(py),
+        "optimize" => request::prepare_optimize(body)
             .map_err(refused)?
             .canonical(py),
         other => Err(pyo3::exceptions::PyValueError::new_err(format!(
@@ -464,15 +624,17 @@ fn trajectory_columns() -> Vec<(&'static str, &'static str)> {
     Sample::COLUMNS.to_vec()
 }
 
-/// The solver in Rust: `solve`, `sweep` and `phase_plane` take request bodies.
+/// The solver in Rust: `solve`, `sweep`, `phase_plane`, `sensitivity` and `optimize` take
+/// request bodies.
 #[pymodule(name = "_native")]
 mod native {
     use pyo3::prelude::*;
 
     #[pymodule_export]
     use super::{
-        NativePortrait, NativeSolution, NativeSweep, bench_solve, bench_sweep, canonical,
-        parameters, phase_plane, settings, solve, sweep, trajectory_columns,
+        NativeOptimum, NativePortrait, NativeSensitivity, NativeSolution, NativeSweep, bench_solve,
+        bench_sweep, canonical, optimize, parameters, phase_plane, sensitivity_study, settings,
+        solve, sweep, trajectory_columns,
     };
 
     #[pymodule_init]

@@ -14,9 +14,13 @@ use pyo3::types::{PyDict, PyList};
 use double_support_solver::limits::{
     Count, FALL_ANGLE, HORIZON, PortraitSetting, THETA_DOT_GRID, THETA_GRID, Total,
 };
+use double_support_solver::optimize::{Constraint, Goal, Problem, Relation};
 use double_support_solver::params::{Force, FrontForceEnd, NumericsInput, Parameter, ParamsInput};
 use double_support_solver::periodic::PeriodicParameter;
 use double_support_solver::phase_plane::{Forcing, Grid, PortraitSpec};
+use double_support_solver::requests::{self, ConstraintKind};
+use double_support_solver::sensitivity::Method;
+use double_support_solver::study::Output;
 use double_support_solver::sweep::Axis;
 use double_support_solver::{Numerics, Params, SolveOptions, ValidationErrors, params};
 
@@ -981,4 +985,530 @@ pub fn prepare_phase_plane(body: &Bound<'_, PyAny>) -> Result<PhasePlane, Refuse
         field_steps,
         field_time,
     })
+}
+
+/// A Sobol range as decoded, owned.
+#[derive(Debug, Clone)]
+pub struct RangeGiven {
+    parameter: String,
+    normal: bool,
+    low: Option<f64>,
+    high: Option<f64>,
+    mean: Option<f64>,
+    sd: Option<f64>,
+}
+
+fn decode_range(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<RangeGiven> {
+    let mut parameter = None;
+    let mut r = RangeGiven {
+        parameter: String::new(),
+        normal: false,
+        low: None,
+        high: None,
+        mean: None,
+        sd: None,
+    };
+    for (key, member) in decode::object(
+        path,
+        value,
+        &["parameter", "distribution", "low", "high", "mean", "sd"],
+    )? {
+        let at = path.key(&key);
+        match key.as_str() {
+            "parameter" => parameter = Some(decode::string(&at, &member)?),
+            "distribution" => {
+                r.normal =
+                    decode::required_choice(&at, &member, &["uniform", "normal"])? == "normal"
+            }
+            "low" => r.low = decode::number(&at, &member)?,
+            "high" => r.high = decode::number(&at, &member)?,
+            "mean" => r.mean = decode::number(&at, &member)?,
+            _ => r.sd = decode::number(&at, &member)?,
+        }
+    }
+    r.parameter = parameter.ok_or_else(|| decode::missing(path, "parameter"))?;
+    Ok(r)
+}
+
+/// A validated `/sensitivity` body.
+#[derive(Debug, Clone)]
+pub struct Sensitivity {
+    /// The base point, complete.
+    pub input: ParamsInput,
+    /// The complete numerics.
+    pub numerics_input: NumericsInput,
+    /// The base point, validated.
+    pub params: Params,
+    /// Validated settings.
+    pub numerics: Numerics,
+    /// The Sobol ranges as given.
+    ranges: Vec<RangeGiven>,
+    /// The checked study and the request's fields with their defaults.
+    pub checked: requests::CheckedSensitivity,
+}
+
+impl Sensitivity {
+    /// The study to run.
+    pub fn study(&self) -> &requests::SensitivityStudy {
+        self.checked.study.as_ref().expect("a checked study")
+    }
+
+    /// The request with every default filled in, as a body (the fields of the other method
+    /// left out).
+    pub fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let c = &self.checked;
+        d.set_item("params", params_dict(py, &self.input)?)?;
+        d.set_item("numerics", numerics_dict(py, &self.numerics_input)?)?;
+        let sobol = matches!(self.study(), requests::SensitivityStudy::Sobol(_));
+        d.set_item("method", if sobol { "sobol" } else { "local" })?;
+        let outputs: Vec<&str> = c.outputs.iter().map(|o| o.name()).collect();
+        d.set_item("outputs", outputs)?;
+        if let Some(inputs) = &c.inputs {
+            let names: Vec<&str> = inputs.iter().map(|p| p.name()).collect();
+            d.set_item("inputs", names)?;
+        }
+        if let Some(m) = c.derivatives {
+            d.set_item(
+                "derivatives",
+                match m {
+                    Method::Exact => "exact",
+                    Method::Differences => "differences",
+                },
+            )?;
+        }
+        if sobol {
+            let ranges = PyList::empty(py);
+            for r in &self.ranges {
+                let range = PyDict::new(py);
+                range.set_item("parameter", &r.parameter)?;
+                range.set_item("distribution", if r.normal { "normal" } else { "uniform" })?;
+                for (name, v) in [
+                    ("low", r.low),
+                    ("high", r.high),
+                    ("mean", r.mean),
+                    ("sd", r.sd),
+                ] {
+                    if let Some(v) = v {
+                        range.set_item(name, v)?;
+                    }
+                }
+                ranges.append(range)?;
+            }
+            d.set_item("ranges", ranges)?;
+            d.set_item("samples", c.samples)?;
+            d.set_item("seed", c.seed)?;
+            d.set_item("resamples", c.resamples)?;
+        }
+        Ok(d)
+    }
+}
+
+/// Decodes and validates a `/sensitivity` body (the service's `PreparedSensitivity::prepare`,
+/// whose checks past decoding are `requests::sensitivity`, called here too).
+pub fn prepare_sensitivity(body: &Bound<'_, PyAny>) -> Result<Sensitivity, Refused> {
+    let m = Members::of(
+        body,
+        &[
+            "params",
+            "numerics",
+            "method",
+            "outputs",
+            "inputs",
+            "derivatives",
+            "ranges",
+            "samples",
+            "seed",
+            "resamples",
+        ],
+    )?;
+    let root = Path::root();
+    let mut given = GivenParams::default();
+    let mut numerics_input = NumericsInput::default();
+    let mut sobol = false;
+    let (mut outputs, mut inputs, mut derivatives, mut ranges) = (None, None, None, None);
+    let (mut samples, mut seed, mut resamples) = (None, None, None);
+    // Member by member in the body's order: the first wrong type stops, as serde's reading does.
+    for (key, member) in &m.0 {
+        let at = root.key(key);
+        let decoded: Decoded<()> = (|| {
+            match key.as_str() {
+                "params" => given = decode_params(&at, Some(member))?,
+                "numerics" => numerics_input = decode_numerics(&at, Some(member))?,
+                "method" => {
+                    sobol = decode::required_choice(&at, member, &["local", "sobol"])? == "sobol"
+                }
+                "outputs" => outputs = decode::strings(&at, member)?,
+                "inputs" => inputs = decode::strings(&at, member)?,
+                "derivatives" => {
+                    derivatives = decode::choice(&at, member, &["exact", "differences"])?.map(|m| {
+                        if m == "exact" {
+                            Method::Exact
+                        } else {
+                            Method::Differences
+                        }
+                    })
+                }
+                "ranges" => {
+                    ranges = match decode::list(&at, member)? {
+                        None => None,
+                        Some(items) => Some(
+                            items
+                                .iter()
+                                .enumerate()
+                                .map(|(i, v)| decode_range(&at.index(i), v))
+                                .collect::<Decoded<Vec<_>>>()?,
+                        ),
+                    }
+                }
+                "samples" => samples = decode::count(&at, member)?,
+                "seed" => seed = decode::unsigned32(&at, member)?,
+                _ => resamples = decode::count(&at, member)?,
+            }
+            Ok(())
+        })();
+        decoded.map_err(refused)?;
+    }
+    let input = given.resolve();
+    let mut errors = ValidationErrors::default();
+    let valid = validate_inputs(&input, &numerics_input, "params", &mut errors);
+    let views: Vec<requests::SobolRange<'_>> = ranges
+        .iter()
+        .flatten()
+        .map(|r: &RangeGiven| requests::SobolRange {
+            parameter: &r.parameter,
+            normal: r.normal,
+            low: r.low,
+            high: r.high,
+            mean: r.mean,
+            sd: r.sd,
+        })
+        .collect();
+    let checked = requests::sensitivity(
+        &input,
+        &requests::Sensitivity {
+            sobol,
+            outputs: outputs.as_deref(),
+            inputs: inputs.as_deref(),
+            derivatives,
+            ranges: ranges.as_ref().map(|_| views.as_slice()),
+            samples,
+            seed,
+            resamples,
+        },
+        &mut errors,
+    );
+    match valid {
+        Some((params, numerics)) if errors.0.is_empty() && checked.study.is_some() => {
+            Ok(Sensitivity {
+                input,
+                numerics_input,
+                params,
+                numerics,
+                ranges: ranges.unwrap_or_default(),
+                checked,
+            })
+        }
+        _ => Err(errors),
+    }
+}
+
+/// One optimiser input as decoded.
+#[derive(Debug, Clone)]
+struct InputGiven {
+    parameter: String,
+    low: f64,
+    high: f64,
+}
+
+fn decode_input(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<InputGiven> {
+    let (mut parameter, mut low, mut high) = (None, None, None);
+    for (key, member) in decode::object(path, value, &["parameter", "low", "high"])? {
+        let at = path.key(&key);
+        match key.as_str() {
+            "parameter" => parameter = Some(decode::string(&at, &member)?),
+            "low" => low = Some(decode::required_number(&at, &member)?),
+            _ => high = Some(decode::required_number(&at, &member)?),
+        }
+    }
+    Ok(InputGiven {
+        parameter: parameter.ok_or_else(|| decode::missing(path, "parameter"))?,
+        low: low.ok_or_else(|| decode::missing(path, "low"))?,
+        high: high.ok_or_else(|| decode::missing(path, "high"))?,
+    })
+}
+
+/// One constraint as decoded.
+#[derive(Debug, Clone)]
+struct ConstraintGiven {
+    kind: ConstraintKind,
+    tolerance: Option<f64>,
+    output: Option<String>,
+    relation: Option<Relation>,
+    value: Option<f64>,
+}
+
+fn decode_constraint(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<ConstraintGiven> {
+    let mut kind = None;
+    let mut c = ConstraintGiven {
+        kind: ConstraintKind::Feasible,
+        tolerance: None,
+        output: None,
+        relation: None,
+        value: None,
+    };
+    for (key, member) in decode::object(
+        path,
+        value,
+        &["kind", "tolerance", "output", "relation", "value"],
+    )? {
+        let at = path.key(&key);
+        match key.as_str() {
+            "kind" => {
+                kind = Some(
+                    match decode::required_choice(
+                        &at,
+                        &member,
+                        &["feasible", "periodic", "output"],
+                    )?
+                    .as_str()
+                    {
+                        "feasible" => ConstraintKind::Feasible,
+                        "periodic" => ConstraintKind::Periodic,
+                        _ => ConstraintKind::Output,
+                    },
+                )
+            }
+            "tolerance" => c.tolerance = decode::number(&at, &member)?,
+            "output" => {
+                c.output = if member.is_none() {
+                    None
+                } else {
+                    Some(decode::string(&at, &member)?)
+                }
+            }
+            "relation" => {
+                c.relation = decode::choice(&at, &member, &["<=", ">="])?.map(|r| {
+                    if r == "<=" {
+                        Relation::AtMost
+                    } else {
+                        Relation::AtLeast
+                    }
+                })
+            }
+            _ => c.value = decode::number(&at, &member)?,
+        }
+    }
+    c.kind = kind.ok_or_else(|| decode::missing(path, "kind"))?;
+    Ok(c)
+}
+
+/// A validated `/optimize` body.
+#[derive(Debug, Clone)]
+pub struct Optimize {
+    /// The fixed inputs, complete (the optimum is these with the variables set).
+    pub input: ParamsInput,
+    /// The complete numerics.
+    pub numerics_input: NumericsInput,
+    /// The fixed inputs, validated.
+    pub params: Params,
+    /// Validated settings.
+    pub numerics: Numerics,
+    /// Maximise (else minimise).
+    pub maximize: bool,
+    /// The checked problem and the request's fields with their defaults.
+    pub checked: requests::CheckedOptimize,
+}
+
+impl Optimize {
+    /// The problem to solve.
+    pub fn problem(&self) -> &Problem {
+        self.checked.problem.as_ref().expect("a checked problem")
+    }
+
+    /// The objective.
+    pub fn objective(&self) -> Output {
+        self.checked.objective.expect("a checked objective")
+    }
+
+    /// The request with every default filled in, as a body.
+    pub fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let c = &self.checked;
+        d.set_item("params", params_dict(py, &self.input)?)?;
+        d.set_item("numerics", numerics_dict(py, &self.numerics_input)?)?;
+        d.set_item(
+            "goal",
+            if self.maximize {
+                "maximize"
+            } else {
+                "minimize"
+            },
+        )?;
+        d.set_item("objective", self.objective().name())?;
+        let inputs = PyList::empty(py);
+        for v in &c.variables {
+            let i = PyDict::new(py);
+            i.set_item("parameter", v.parameter.name())?;
+            i.set_item("low", v.low)?;
+            i.set_item("high", v.high)?;
+            inputs.append(i)?;
+        }
+        d.set_item("inputs", inputs)?;
+        let constraints = PyList::empty(py);
+        for k in &c.constraints {
+            let spec = PyDict::new(py);
+            match *k {
+                Constraint::Feasible => spec.set_item("kind", "feasible")?,
+                Constraint::Periodic { tolerance } => {
+                    spec.set_item("kind", "periodic")?;
+                    spec.set_item("tolerance", tolerance)?;
+                }
+                Constraint::Output {
+                    output,
+                    relation,
+                    value,
+                } => {
+                    spec.set_item("kind", "output")?;
+                    spec.set_item("output", output.name())?;
+                    spec.set_item(
+                        "relation",
+                        match relation {
+                            Relation::AtMost => "<=",
+                            Relation::AtLeast => ">=",
+                        },
+                    )?;
+                    spec.set_item("value", value)?;
+                }
+            }
+            constraints.append(spec)?;
+        }
+        d.set_item("constraints", constraints)?;
+        d.set_item("starts", c.starts)?;
+        d.set_item("max_evaluations", c.max_evaluations)?;
+        d.set_item("xtol", c.xtol)?;
+        d.set_item("samples", c.samples)?;
+        Ok(d)
+    }
+}
+
+/// Decodes and validates an `/optimize` body (the service's `PreparedOptimize::prepare`, whose
+/// checks past decoding are `requests::optimize`, called here too).
+pub fn prepare_optimize(body: &Bound<'_, PyAny>) -> Result<Optimize, Refused> {
+    let m = Members::of(
+        body,
+        &[
+            "params",
+            "numerics",
+            "goal",
+            "objective",
+            "inputs",
+            "constraints",
+            "starts",
+            "max_evaluations",
+            "xtol",
+            "samples",
+        ],
+    )?;
+    let root = Path::root();
+    let mut given = GivenParams::default();
+    let mut numerics_input = NumericsInput::default();
+    let mut maximize = false;
+    let mut objective = None;
+    let mut inputs: Vec<InputGiven> = Vec::new();
+    let mut constraints: Vec<ConstraintGiven> = Vec::new();
+    let (mut starts, mut max_evaluations, mut xtol, mut samples) = (None, None, None, None);
+    // Member by member in the body's order: the first wrong type stops, as serde's reading does.
+    for (key, member) in &m.0 {
+        let at = root.key(key);
+        let decoded: Decoded<()> = (|| {
+            match key.as_str() {
+                "params" => given = decode_params(&at, Some(member))?,
+                "numerics" => numerics_input = decode_numerics(&at, Some(member))?,
+                "goal" => {
+                    maximize = decode::required_choice(&at, member, &["minimize", "maximize"])?
+                        == "maximize"
+                }
+                "objective" => {
+                    objective = if member.is_none() {
+                        None
+                    } else {
+                        Some(decode::string(&at, member)?)
+                    }
+                }
+                "inputs" => {
+                    inputs = decode::required_list(&at, member)?
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| decode_input(&at.index(i), v))
+                        .collect::<Decoded<_>>()?
+                }
+                "constraints" => {
+                    constraints = decode::required_list(&at, member)?
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| decode_constraint(&at.index(i), v))
+                        .collect::<Decoded<_>>()?
+                }
+                "starts" => starts = decode::count(&at, member)?,
+                "max_evaluations" => max_evaluations = decode::count(&at, member)?,
+                "xtol" => xtol = decode::number(&at, member)?,
+                _ => samples = decode::count(&at, member)?,
+            }
+            Ok(())
+        })();
+        decoded.map_err(refused)?;
+    }
+    let input = given.resolve();
+    let mut errors = ValidationErrors::default();
+    let valid = validate_inputs(&input, &numerics_input, "params", &mut errors);
+    let input_views: Vec<requests::InputSpec<'_>> = inputs
+        .iter()
+        .map(|i| requests::InputSpec {
+            parameter: &i.parameter,
+            low: i.low,
+            high: i.high,
+        })
+        .collect();
+    let constraint_views: Vec<requests::ConstraintSpec<'_>> = constraints
+        .iter()
+        .map(|c| requests::ConstraintSpec {
+            kind: c.kind,
+            tolerance: c.tolerance,
+            output: c.output.as_deref(),
+            relation: c.relation,
+            value: c.value,
+        })
+        .collect();
+    let checked = requests::optimize(
+        &input,
+        &requests::Optimize {
+            goal: if maximize {
+                Goal::Maximize
+            } else {
+                Goal::Minimize
+            },
+            objective: objective.as_deref(),
+            inputs: &input_views,
+            constraints: &constraint_views,
+            starts,
+            max_evaluations,
+            xtol,
+            samples,
+        },
+        &mut errors,
+    );
+    match valid {
+        Some((params, numerics)) if errors.0.is_empty() && checked.problem.is_some() => {
+            Ok(Optimize {
+                input,
+                numerics_input,
+                params,
+                numerics,
+                maximize,
+                checked,
+            })
+        }
+        _ => Err(errors),
+    }
 }

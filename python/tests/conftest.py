@@ -38,9 +38,15 @@ def binary() -> Path:
 
 
 class Cli:
-    """`double-support solve|sweep|phase-plane`, a body on standard input."""
+    """`double-support solve|sweep|phase-plane|sensitivity|optimize`, a body on standard input."""
 
-    COMMANDS = {"solve": "solve", "sweep": "sweep", "phase_plane": "phase-plane"}
+    COMMANDS = {
+        "solve": "solve",
+        "sweep": "sweep",
+        "phase_plane": "phase-plane",
+        "sensitivity": "sensitivity",
+        "optimize": "optimize",
+    }
 
     def __init__(self, binary: Path) -> None:
         self.binary = binary

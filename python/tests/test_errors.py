@@ -80,11 +80,132 @@ INVALID = {
         "horizon_string": {"horizon": "x"},
         "params": {"foot_separation": -1},
     },
+    "sensitivity": {
+        "sobol_fields_on_local": {"samples": 64, "seed": 1, "resamples": 20},
+        "local_fields_on_sobol": {
+            "method": "sobol",
+            "inputs": ["mass"],
+            "derivatives": "exact",
+            "ranges": {"mass": (60, 80)},
+        },
+        "unknown_names": {"outputs": ["durations", "duration"], "inputs": ["mass", "legs"]},
+        "empty_lists": {"outputs": [], "inputs": []},
+        "output_twice": {"outputs": ["duration", "duration"]},
+        "alternative_rates": {"inputs": ["speed_start", "theta_dot_rear_start"]},
+        "no_ranges": {"method": "sobol"},
+        "bad_ranges": {
+            "method": "sobol",
+            "ranges": [
+                {"parameter": "mass", "low": 60},
+                {"parameter": "gravity", "distribution": "normal", "mean": 10},
+                {"parameter": "legs", "low": 1, "high": 2},
+                {"parameter": "foot_separation", "low": 0.7, "high": 0.9, "sd": 1},
+            ],
+            "samples": 4,
+            "resamples": 5,
+        },
+        "range_outside": {"method": "sobol", "ranges": {"foot_separation": (-1, 0.9)}, "samples": 16},
+        "range_twice": {
+            "method": "sobol",
+            "ranges": [{"parameter": "mass", "low": 60, "high": 80}] * 2,
+            "samples": 16,
+        },
+        "too_many_solves": {
+            "method": "sobol",
+            "ranges": {"mass": (60, 80), "gravity": (9, 11), "hip_height": (0.9, 1.1)},
+            "samples": 65536,
+        },
+        "method_name": {"method": "global"},
+        "derivatives_name": {"derivatives": "approx"},
+        "seed_negative": {"method": "sobol", "ranges": {"mass": (60, 80)}, "seed": -1},
+        "seed_huge": {"method": "sobol", "ranges": {"mass": (60, 80)}, "seed": 2**32},
+        "seed_fraction": {"method": "sobol", "ranges": {"mass": (60, 80)}, "seed": 1.5},
+        "seed_string": {"method": "sobol", "ranges": {"mass": (60, 80)}, "seed": "one"},
+        "distribution_name": {
+            "method": "sobol",
+            "ranges": [{"parameter": "mass", "distribution": "lognormal"}],
+        },
+        "range_missing_parameter": {"method": "sobol", "ranges": [{"low": 1, "high": 2}]},
+        "range_unknown_field": {"method": "sobol", "ranges": [{"parameter": "mass", "lo": 1}]},
+        "outputs_number": {"outputs": [3]},
+        "params": {"mass": -1, "inputs": ["mass"], "numerics": {"rtol": 0}},
+    },
+    "optimize": {
+        "nothing": {},
+        "unknown_objective": {"objective": "speed", "inputs": {"mass": (60, 80)}},
+        "no_inputs": {"objective": "duration"},
+        "bad_input_name": {"objective": "duration", "inputs": {"legs": (1, 2)}},
+        "backwards": {"objective": "duration", "inputs": {"foot_separation": (1.0, 0.7)}},
+        "too_many_inputs": {
+            "objective": "duration",
+            "inputs": {p: (0.5, 0.6) for p in ("gravity", "hip_height", "mass", "foot_separation",
+                                                 "theta_rear_start", "theta_front_end", "friction_coefficient")},
+        },
+        "counts": {
+            "objective": "duration",
+            "inputs": {"mass": (60, 80)},
+            "starts": 0,
+            "max_evaluations": 5,
+            "samples": 1,
+            "xtol": 1,
+        },
+        "budget_per_start": {
+            "objective": "duration",
+            "inputs": {"mass": (60, 80)},
+            "starts": 32,
+            "max_evaluations": 100,
+        },
+        "constraints": {
+            "objective": "duration",
+            "inputs": {"mass": (60, 80)},
+            "constraints": [
+                {"kind": "feasible", "tolerance": 1},
+                {"kind": "output"},
+                {"kind": "periodic", "value": 1},
+                {"kind": "output", "output": "nope", "relation": "<=", "value": 1},
+            ],
+        },
+        "periodic_zero": {
+            "objective": "duration",
+            "inputs": {"mass": (60, 80)},
+            "constraints": [{"kind": "periodic", "tolerance": 0}],
+        },
+        "constraint_kind": {"objective": "duration", "inputs": {"mass": (60, 80)}, "constraints": ["round"]},
+        "constraint_missing_kind": {
+            "objective": "duration",
+            "inputs": {"mass": (60, 80)},
+            "constraints": [{"tolerance": 1}],
+        },
+        "relation_name": {
+            "objective": "duration",
+            "inputs": {"mass": (60, 80)},
+            "constraints": [{"kind": "output", "output": "duration", "relation": "<", "value": 1}],
+        },
+        "goal_name": {"objective": "duration", "inputs": {"mass": (60, 80)}, "goal": "least"},
+        "input_missing_high": {"objective": "duration", "inputs": [{"parameter": "mass", "low": 60}]},
+        "input_null_low": {
+            "objective": "duration",
+            "inputs": [{"parameter": "mass", "low": None, "high": 80}],
+        },
+        "objective_number": {"objective": 5},
+        "params": {"objective": "duration", "inputs": {"mass": (60, 80)}, "hip_height": 0},
+    },
 }
 
 NO_DSP = {
     "solve": {"short_step": {"foot_separation": 0.1}},
     "phase_plane": {"ramp_short_step": {"foot_separation": 0.1}},
+    "sensitivity": {"local_short_step": {"foot_separation": 0.1, "inputs": ["mass"]}},
+    "optimize": {
+        "no_point_has_one": {
+            "objective": "duration",
+            "inputs": {"front_force_end": (600, 900)},
+            "foot_separation": 0.1,
+            "starts": 1,
+            "max_evaluations": 20,
+            "samples": 2,
+        }
+    },
 }
 
 
@@ -144,6 +265,14 @@ ALIAS = {
     "params_null": ("sweep", {"params": None, "vary": []}),
     "periodic_null": ("solve", {"periodic": None}),
     "numerics_list": ("solve", {"numerics": [1e-9]}),
+    "outputs_null": ("sensitivity", {"outputs": None, "samples": 10}),
+    "ranges_object": ("sensitivity", {"method": "sobol", "ranges": {"parameter": "mass"}}),
+    "ranges_of_numbers": ("sensitivity", {"method": "sobol", "ranges": [1]}),
+    "inputs_null": ("optimize", {"inputs": None}),
+    "constraints_null": ("optimize", {"constraints": None}),
+    "objective_null": ("optimize", {"objective": None}),
+    "inputs_nested_list": ("optimize", {"inputs": [[1]]}),
+    "low_list": ("optimize", {"inputs": [{"parameter": "mass", "low": [1], "high": 2}]}),
 }
 
 
@@ -181,6 +310,10 @@ def test_arguments_python_can_tell_are_wrong_raise_type_error() -> None:
         ds.sweep({"foot_separation": (0.7, 0.8, 0.9)}, points=3)
     with pytest.raises(TypeError):
         ds.solve(1.0)  # type: ignore[misc]
+    with pytest.raises(TypeError, match=r"\(low, high\)"):
+        ds.sensitivity(method="sobol", ranges={"mass": (60, 70, 80)})
+    with pytest.raises(TypeError, match=r"\(low, high\)"):
+        ds.optimize("duration", {"mass": 60})
 
 
 def test_a_service_problem_that_is_not_about_the_input_is_a_service_error(server: str) -> None:

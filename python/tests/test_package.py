@@ -32,7 +32,18 @@ def _number(v: float) -> str:
 
 
 def test_every_call_documents_every_input_with_its_unit_range_and_default() -> None:
-    for call in (ds.solve, ds.sweep, ds.phase_plane, ds.Client.solve, ds.Client.sweep):
+    calls = (
+        ds.solve,
+        ds.sweep,
+        ds.phase_plane,
+        ds.sensitivity,
+        ds.optimize,
+        ds.Client.solve,
+        ds.Client.sweep,
+        ds.Client.sensitivity,
+        ds.Client.optimize,
+    )
+    for call in calls:
         doc = inspect.getdoc(call) or ""
         names = inspect.signature(call).parameters
         for name, unit, paper, described, _ in _native.parameters():
@@ -46,6 +57,30 @@ def test_every_call_documents_every_input_with_its_unit_range_and_default() -> N
             if paper is not None and name not in ("theta_rear_start", "theta_front_end"):
                 assert f"Default {_number(paper)}" in text, (call.__qualname__, name, text)
             assert line
+
+
+def test_every_study_argument_is_documented_in_the_wire_contracts_words() -> None:
+    """The studies' own keywords are the request bodies' fields, each with a line of its own."""
+    for call, fields in (
+        (
+            ds.sensitivity,
+            ("method", "outputs", "inputs", "derivatives", "ranges", "samples", "seed", "resamples"),
+        ),
+        (
+            ds.optimize,
+            ("objective", "inputs", "goal", "constraints", "starts", "max_evaluations", "xtol",
+             "samples"),
+        ),
+    ):
+        doc = inspect.getdoc(call) or ""
+        names = inspect.signature(call).parameters
+        for name in (*fields, "numerics"):
+            assert name in names, (call, name)
+            assert f"- ``{name}``" in doc, (call.__qualname__, name)
+    defaults = inspect.signature(ds.optimize).parameters
+    assert defaults["starts"].default == 4 and defaults["samples"].default == 201
+    assert defaults["max_evaluations"].default == 2000 and defaults["xtol"].default == 1e-8
+    assert inspect.signature(ds.sensitivity).parameters["method"].default == "local"
 
 
 def test_the_stub_lists_what_the_extension_exports() -> None:

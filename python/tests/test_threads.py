@@ -8,6 +8,8 @@ import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
+import pytest
+
 import double_support as ds
 
 
@@ -29,7 +31,19 @@ def test_sweeps_and_solves_share_threads_safely() -> None:
         assert [q["duration"] for q in p] == durations
 
 
-def test_the_gil_is_released_while_the_solver_runs() -> None:
+CALLS = {
+    "sweep": lambda: ds.sweep({"foot_separation": (0.7, 1.4)}, points=400),
+    "sensitivity": lambda: ds.sensitivity(
+        method="sobol", ranges={"foot_separation": (0.7, 1.0)}, samples=4096, resamples=10
+    ),
+    "optimize": lambda: ds.optimize(
+        "work_total_positive_per_metre", {"foot_separation": (0.7, 1.2)}, starts=2, samples=2
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(CALLS))
+def test_the_gil_is_released_while_the_solver_runs(name: str) -> None:
     """With a switch interval far longer than the test, a thread that kept the GIL through the
     call would let the main thread run only once it was over; the main thread sees it under way."""
     state = {"in_call": False, "done": False}
@@ -37,7 +51,7 @@ def test_the_gil_is_released_while_the_solver_runs() -> None:
 
     def work() -> None:
         state["in_call"] = True
-        ds.sweep({"foot_separation": (0.7, 1.4)}, points=400)
+        CALLS[name]()
         state["done"] = True
 
     old = sys.getswitchinterval()
