@@ -5,15 +5,15 @@
 //! Python tests hold the two to the same errors, field by field, for every check here.
 //!
 //! The ranges, limits, defaults and messages are the solver crate's tables (`Params::parse`,
-//! `Numerics::parse`, `Parameter`, `limits::{Count, Total, PortraitSetting}`), which the service
-//! reads too; what is repeated here is the order of the checks.
+//! `Numerics::parse`, `Parameter`, `limits::{Count, Total}`), which the service reads too; the
+//! checks of a sweep's axis, a portrait and the studies are the solver crate's functions that the
+//! service calls (`sweep::axis`, `requests::{portrait, sensitivity, optimize}`); what is repeated
+//! here is the rest of `/solve`'s and `/sweep`'s checks and their order.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use double_support_solver::limits::{
-    Count, FALL_ANGLE, HORIZON, PortraitSetting, THETA_DOT_GRID, THETA_GRID, Total,
-};
+use double_support_solver::limits::{Count, Total};
 use double_support_solver::optimize::{Constraint, Goal, Problem, Relation};
 use double_support_solver::params::{Force, FrontForceEnd, NumericsInput, Parameter, ParamsInput};
 use double_support_solver::periodic::PeriodicParameter;
@@ -919,53 +919,26 @@ pub fn prepare_phase_plane(body: &Bound<'_, PyAny>) -> Result<PhasePlane, Refuse
 
     let input = given.resolve();
     let inputs = validate_inputs(&input, &numerics_input, field, &mut errors);
-    let fall_angle = fall_angle.unwrap_or(FALL_ANGLE);
-    PortraitSetting::FallAngle
-        .range()
-        .check(&mut errors, "fall_angle", fall_angle);
-    let horizon = horizon.unwrap_or(HORIZON);
-    PortraitSetting::Horizon
-        .range()
-        .check(&mut errors, "horizon", horizon);
-    let theta = theta.unwrap_or(Grid {
-        min: THETA_GRID.min,
-        max: THETA_GRID.max,
-        steps: THETA_GRID.steps,
-    });
-    let theta_dot = theta_dot.unwrap_or(Grid {
-        min: THETA_DOT_GRID.min,
-        max: THETA_DOT_GRID.max,
-        steps: THETA_DOT_GRID.steps,
-    });
-    for (name, setting, g) in [
-        ("theta", PortraitSetting::Theta, theta),
-        ("theta_dot", PortraitSetting::ThetaDot, theta_dot),
-    ] {
-        let range = setting.range_judged(fall_angle, horizon);
-        range.check(&mut errors, &format!("{name}.min"), g.min);
-        range.check(&mut errors, &format!("{name}.max"), g.max);
-        Count::GridSteps.check(&mut errors, &format!("{name}.steps"), g.steps);
-    }
-    let trajectories = theta.steps.saturating_mul(theta_dot.steps);
-    let most = Total::Trajectories.limit();
-    if trajectories > most {
-        errors.push(
-            "theta_dot.steps",
-            format!(
-                "{} x {} = {trajectories} trajectories is more than the limit of {most}",
-                theta.steps, theta_dot.steps
-            ),
-        );
-    }
-    let samples = Count::PortraitSamples.or_default(samples);
-    Count::PortraitSamples.check(&mut errors, "samples", samples);
-    let field_steps = Count::FieldSteps.or_default(field_steps);
-    Count::FieldSteps.check(&mut errors, "field_steps", field_steps);
-    if let Some(t) = field_time {
-        PortraitSetting::FieldTime
-            .range_judged(fall_angle, horizon)
-            .check(&mut errors, "field_time", t);
-    }
+    let requests::CheckedPortrait {
+        theta,
+        theta_dot,
+        horizon,
+        fall_angle,
+        samples,
+        field_steps,
+        field_time,
+    } = requests::portrait(
+        &requests::Portrait {
+            theta,
+            theta_dot,
+            horizon,
+            fall_angle,
+            samples,
+            field_steps,
+            field_time,
+        },
+        &mut errors,
+    );
     let ramp = forcing.as_deref() != Some("none");
     let (params, numerics) = match inputs {
         Some(pair) if errors.0.is_empty() => pair,

@@ -1,15 +1,19 @@
 //! The checks of the study requests, `/sensitivity` and `/optimize`, once their bodies are
 //! decoded: defaults, the fields that belong to another method or constraint kind, names of
 //! inputs and outputs, counts against `limits`, and the studies' own `parse`, every problem named
-//! by its request field. The service (`src/api/{sensitivity,optimize}.rs`) and the Python package
+//! by its request field; and those of a `/phase-plane` request's portrait. The service
+//! (`src/api/{sensitivity,optimize,phase_plane}.rs`) and the Python package
 //! (`python/src/request.rs`) each decode a body their own way (JSON bytes, Python objects) into
 //! the plain views here and call these functions, so that both refuse a request with the same
 //! `[{field, message}]` in the same order. The inputs and numerics (`Params::parse`,
 //! `Numerics::parse`) are checked before, by the caller, into the same `errors`.
 
-use crate::limits::{Count, Total};
+use crate::limits::{
+    Count, FALL_ANGLE, HORIZON, PortraitSetting, THETA_DOT_GRID, THETA_GRID, Total,
+};
 use crate::optimize::{Constraint, Goal, Problem, Relation, Variable};
 use crate::params::{Bound, Parameter, ParamsInput, ValidationErrors};
+use crate::phase_plane::Grid;
 use crate::sensitivity::{LocalStudy, Method};
 use crate::sobol::{Distribution, SobolInput, SobolStudy};
 use crate::study::Output;
@@ -563,6 +567,109 @@ fn constraint(
     }
 }
 
+/// A `/phase-plane` request's portrait fields as decoded (`params`, `numerics` and `forcing`
+/// aside).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Portrait {
+    /// `theta`: start angles, rad.
+    pub theta: Option<Grid>,
+    /// `theta_dot`: start rates, rad/s.
+    pub theta_dot: Option<Grid>,
+    /// `horizon`, s.
+    pub horizon: Option<f64>,
+    /// `fall_angle`, rad.
+    pub fall_angle: Option<f64>,
+    /// `samples`.
+    pub samples: Option<usize>,
+    /// `field_steps`.
+    pub field_steps: Option<usize>,
+    /// `field_time`, s.
+    pub field_time: Option<f64>,
+}
+
+/// A `/phase-plane` request's portrait fields checked, their defaults filled in (the field
+/// time stays as given: its default depends on the forcing).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedPortrait {
+    /// Start angles, rad.
+    pub theta: Grid,
+    /// Start rates, rad/s.
+    pub theta_dot: Grid,
+    /// Integration time per trajectory, s.
+    pub horizon: f64,
+    /// `|θ_R|` at which a trajectory falls, rad.
+    pub fall_angle: f64,
+    /// Points per trajectory.
+    pub samples: usize,
+    /// Arrows per side of the field.
+    pub field_steps: usize,
+    /// The field time, if given, s.
+    pub field_time: Option<f64>,
+}
+
+/// Checks a `/phase-plane` request's portrait fields, recording every problem in `errors`
+/// (which holds the inputs' and numerics' already): the fall angle and horizon, each grid's ends
+/// (against a refused fall angle or horizon, the static ranges) and steps, the number of
+/// trajectories, the counts and the field time.
+pub fn portrait(given: &Portrait, errors: &mut ValidationErrors) -> CheckedPortrait {
+    let fall_angle = given.fall_angle.unwrap_or(FALL_ANGLE);
+    PortraitSetting::FallAngle
+        .range()
+        .check(errors, "fall_angle", fall_angle);
+    let horizon = given.horizon.unwrap_or(HORIZON);
+    PortraitSetting::Horizon
+        .range()
+        .check(errors, "horizon", horizon);
+    let theta = given.theta.unwrap_or(Grid {
+        min: THETA_GRID.min,
+        max: THETA_GRID.max,
+        steps: THETA_GRID.steps,
+    });
+    let theta_dot = given.theta_dot.unwrap_or(Grid {
+        min: THETA_DOT_GRID.min,
+        max: THETA_DOT_GRID.max,
+        steps: THETA_DOT_GRID.steps,
+    });
+    for (name, setting, g) in [
+        ("theta", PortraitSetting::Theta, theta),
+        ("theta_dot", PortraitSetting::ThetaDot, theta_dot),
+    ] {
+        let range = setting.range_judged(fall_angle, horizon);
+        range.check(errors, &format!("{name}.min"), g.min);
+        range.check(errors, &format!("{name}.max"), g.max);
+        Count::GridSteps.check(errors, &format!("{name}.steps"), g.steps);
+    }
+    let trajectories = theta.steps.saturating_mul(theta_dot.steps);
+    let most = Total::Trajectories.limit();
+    if trajectories > most {
+        errors.push(
+            "theta_dot.steps",
+            format!(
+                "{} x {} = {trajectories} trajectories is more than the limit of {most}",
+                theta.steps, theta_dot.steps
+            ),
+        );
+    }
+    let samples = Count::PortraitSamples.or_default(given.samples);
+    Count::PortraitSamples.check(errors, "samples", samples);
+    let field_steps = Count::FieldSteps.or_default(given.field_steps);
+    Count::FieldSteps.check(errors, "field_steps", field_steps);
+    if let Some(t) = given.field_time {
+        PortraitSetting::FieldTime
+            .range_judged(fall_angle, horizon)
+            .check(errors, "field_time", t);
+    }
+    CheckedPortrait {
+        theta,
+        theta_dot,
+        horizon,
+        fall_angle,
+        samples,
+        field_steps,
+        field_time: given.field_time,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -574,6 +681,57 @@ mod tests {
             .iter()
             .map(|e| (e.field.as_str(), e.message.as_str()))
             .collect()
+    }
+
+    #[test]
+    fn a_portrait_takes_the_default_grids_and_names_each_problem() {
+        let mut errors = ValidationErrors::default();
+        let checked = portrait(&Portrait::default(), &mut errors);
+        assert!(errors.0.is_empty(), "{errors:?}");
+        assert_eq!(checked.fall_angle, FALL_ANGLE);
+        assert_eq!(checked.theta.steps, THETA_GRID.steps);
+        assert_eq!(checked.field_time, None);
+        assert_eq!(
+            checked.samples,
+            Count::PortraitSamples.or_default(None),
+            "the table's default"
+        );
+
+        let mut errors = ValidationErrors::default();
+        let checked = portrait(
+            &Portrait {
+                theta: Some(Grid {
+                    min: -2.0,
+                    max: 0.0,
+                    steps: 40,
+                }),
+                theta_dot: Some(Grid {
+                    min: -2.0,
+                    max: 0.0,
+                    steps: 40,
+                }),
+                fall_angle: Some(2.0),
+                horizon: Some(1.0),
+                samples: Some(1),
+                field_steps: Some(0),
+                field_time: Some(5.0),
+            },
+            &mut errors,
+        );
+        let found: Vec<&str> = errors.0.iter().map(|e| e.field.as_str()).collect();
+        assert_eq!(
+            found,
+            [
+                "fall_angle",
+                "theta.min",
+                "theta_dot.steps",
+                "samples",
+                "field_steps",
+                "field_time"
+            ]
+        );
+        assert!(errors.0[2].message.contains("40 x 40 = 1600 trajectories"));
+        assert_eq!(checked.field_time, Some(5.0));
     }
 
     #[test]

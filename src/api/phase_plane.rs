@@ -10,13 +10,11 @@ use utoipa::ToSchema;
 
 use super::decode::decode;
 use super::inputs::{self, Numerics, Params};
-use super::limits::{
-    Count, FALL_ANGLE, HORIZON, PortraitSetting, THETA_DOT_GRID, THETA_GRID, Total,
-};
 use super::units::{self, Units};
 use super::warnings::{self, Warning};
 use super::{ApiError, Cost, Endpoint, Lazy, Meta, hash_of, write_lines};
 use double_support_solver::phase_plane::{self as portrait, Grid, PortraitSpec};
+use double_support_solver::requests;
 use double_support_solver::warnings as solver_warnings;
 use double_support_solver::{self as solver, Deadline, ValidationErrors};
 
@@ -274,67 +272,38 @@ impl Endpoint for PreparedPhasePlane {
             field,
             &mut errors,
         );
-        let fall_angle = request.fall_angle.unwrap_or(FALL_ANGLE);
-        PortraitSetting::FallAngle
-            .range()
-            .check(&mut errors, "fall_angle", fall_angle);
-        let horizon = request.horizon.unwrap_or(HORIZON);
-        PortraitSetting::Horizon
-            .range()
-            .check(&mut errors, "horizon", horizon);
-        let theta = request.theta.unwrap_or(ThetaGrid {
-            min: THETA_GRID.min,
-            max: THETA_GRID.max,
-            steps: THETA_GRID.steps,
-        });
-        let theta_dot = request.theta_dot.unwrap_or(ThetaDotGrid {
-            min: THETA_DOT_GRID.min,
-            max: THETA_DOT_GRID.max,
-            steps: THETA_DOT_GRID.steps,
-        });
-        let grids = [
-            (
-                "theta",
-                PortraitSetting::Theta,
-                theta.min,
-                theta.max,
-                theta.steps,
-            ),
-            (
-                "theta_dot",
-                PortraitSetting::ThetaDot,
-                theta_dot.min,
-                theta_dot.max,
-                theta_dot.steps,
-            ),
-        ];
-        // Against a refused fall angle or horizon, the static ranges (`range_judged`).
-        for (name, setting, min, max, steps) in grids {
-            let range = setting.range_judged(fall_angle, horizon);
-            range.check(&mut errors, &format!("{name}.min"), min);
-            range.check(&mut errors, &format!("{name}.max"), max);
-            Count::GridSteps.check(&mut errors, &format!("{name}.steps"), steps);
-        }
-        let trajectories = theta.steps.saturating_mul(theta_dot.steps);
-        let most = Total::Trajectories.limit();
-        if trajectories > most {
-            errors.push(
-                "theta_dot.steps",
-                format!(
-                    "{} x {} = {trajectories} trajectories is more than the limit of {most}",
-                    theta.steps, theta_dot.steps
-                ),
-            );
-        }
-        let samples = Count::PortraitSamples.or_default(request.samples);
-        Count::PortraitSamples.check(&mut errors, "samples", samples);
-        let field_steps = Count::FieldSteps.or_default(request.field_steps);
-        Count::FieldSteps.check(&mut errors, "field_steps", field_steps);
-        if let Some(t) = request.field_time {
-            PortraitSetting::FieldTime
-                .range_judged(fall_angle, horizon)
-                .check(&mut errors, "field_time", t);
-        }
+        let grid = |min, max, steps| Grid { min, max, steps };
+        let checked = requests::portrait(
+            &requests::Portrait {
+                theta: request.theta.map(|g| grid(g.min, g.max, g.steps)),
+                theta_dot: request.theta_dot.map(|g| grid(g.min, g.max, g.steps)),
+                horizon: request.horizon,
+                fall_angle: request.fall_angle,
+                samples: request.samples,
+                field_steps: request.field_steps,
+                field_time: request.field_time,
+            },
+            &mut errors,
+        );
+        let requests::CheckedPortrait {
+            theta: theta_grid,
+            theta_dot: theta_dot_grid,
+            horizon,
+            fall_angle,
+            samples,
+            field_steps,
+            ..
+        } = checked;
+        let theta = ThetaGrid {
+            min: theta_grid.min,
+            max: theta_grid.max,
+            steps: theta_grid.steps,
+        };
+        let theta_dot = ThetaDotGrid {
+            min: theta_dot_grid.min,
+            max: theta_dot_grid.max,
+            steps: theta_dot_grid.steps,
+        };
         let forcing = request.forcing.unwrap_or(Forcing::Ramp);
         let (params, numerics) = match inputs {
             Some(pair) if errors.0.is_empty() => pair,
@@ -358,16 +327,8 @@ impl Endpoint for PreparedPhasePlane {
             canonical,
             params,
             numerics,
-            theta: Grid {
-                min: theta.min,
-                max: theta.max,
-                steps: theta.steps,
-            },
-            theta_dot: Grid {
-                min: theta_dot.min,
-                max: theta_dot.max,
-                steps: theta_dot.steps,
-            },
+            theta: theta_grid,
+            theta_dot: theta_dot_grid,
             horizon,
             forcing,
             fall_angle,
