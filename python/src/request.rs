@@ -13,7 +13,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use double_support_solver::limits::{Count, Total};
+use double_support_solver::limits::Count;
 use double_support_solver::optimize::{Constraint, Goal, Problem, Relation};
 use double_support_solver::params::{Force, FrontForceEnd, NumericsInput, Parameter, ParamsInput};
 use double_support_solver::periodic::PeriodicParameter;
@@ -588,24 +588,6 @@ fn decode_axis(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<AxisGiven> {
     Ok(axis)
 }
 
-/// One axis checked (the service's `prepare_axis`).
-fn prepare_axis(axis: &AxisGiven, field: &str, errors: &mut ValidationErrors) -> Option<Axis> {
-    let parameter = match Parameter::parse(&axis.parameter) {
-        Ok(p) => p,
-        Err(m) => {
-            errors.push(format!("{field}.parameter"), m);
-            return None;
-        }
-    };
-    double_support_solver::sweep::axis(
-        parameter,
-        axis.values.as_deref(),
-        (axis.start, axis.stop, axis.steps),
-        field,
-        errors,
-    )
-}
-
 /// Decodes and validates a `/sweep` body (the service's `PreparedSweep::prepare`).
 pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
     let m = Members::of(
@@ -669,60 +651,29 @@ pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
         Some(points) if !both => Some(prepare_list(points, base, &mut errors)),
         _ => None,
     };
-    if list.is_none() && !both && (vary.is_empty() || vary.len() > 2) {
-        errors.push(
-            "vary",
-            format!(
-                "must have one or two axes, got {} (or give points instead)",
-                vary.len()
-            ),
-        );
-    }
-    let mut axes = Vec::new();
-    for (i, axis) in vary.iter().enumerate().take(2) {
-        if let Some(axis) = prepare_axis(axis, &format!("vary[{i}]"), &mut errors) {
-            axes.push(axis);
-        }
-    }
-    if let [a, b] = axes.as_slice() {
-        let rate = [Parameter::SpeedStart, Parameter::ThetaDotRearStart];
-        if a.parameter == b.parameter
-            || (rate.contains(&a.parameter) && rate.contains(&b.parameter))
-        {
-            errors.push(
-                "vary[1].parameter",
-                format!(
-                    "must differ from vary[0].parameter ({}): the two would set the same input",
-                    a.parameter.name()
-                ),
-            );
-        }
-    }
-    let points: usize = match &list {
-        Some(Some(l)) => l.inputs.len(),
-        Some(None) => 0,
-        None => axes.iter().map(|a| a.values.len()).product(),
+    // A grid when no list was given (the service's `prepare_grid`).
+    let axes = if list.is_none() && !both {
+        let views: Vec<requests::SweepAxis<'_>> = vary
+            .iter()
+            .map(|a| requests::SweepAxis {
+                parameter: &a.parameter,
+                values: a.values.as_deref(),
+                start: a.start,
+                stop: a.stop,
+                steps: a.steps,
+            })
+            .collect();
+        requests::grid(&views, &mut errors)
+    } else {
+        None
     };
-    let most = Total::SweepPoints.limit();
-    if list.is_none() && points > most {
-        errors.push(
-            "vary",
-            format!("the grid has {points} points, more than the limit of {most}"),
-        );
-    }
+    let points: usize = match (&list, &axes) {
+        (Some(Some(l)), _) => l.inputs.len(),
+        (None, Some(axes)) => axes.iter().map(|a| a.values.len()).product(),
+        _ => 0,
+    };
     let include_trajectories = include.unwrap_or(false);
-    let samples = Count::SweepSamples.or_default(samples);
-    Count::SweepSamples.check(&mut errors, "samples", samples);
-    let most = Total::SweepTrajectorySamples.limit();
-    if include_trajectories && points.saturating_mul(samples) > most {
-        errors.push(
-            "samples",
-            format!(
-                "{points} points of {samples} samples is more than the limit of {most} \
-                 trajectory samples per sweep"
-            ),
-        );
-    }
+    let samples = requests::sweep_samples(points, include_trajectories, samples, &mut errors);
     let numerics = match numerics {
         Some(n) if errors.0.is_empty() => n,
         _ => return Err(errors),
@@ -731,7 +682,7 @@ pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
         base,
         numerics_input,
         numerics,
-        axes,
+        axes: axes.unwrap_or_default(),
         list: list.flatten(),
         include_trajectories,
         samples,
@@ -739,26 +690,15 @@ pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
 }
 
 /// A request's list of points over `base`, or `None` with the problems recorded (the service's
-/// `prepare_list`): at least one point and at most `Total::SweepPoints`, each valid, its fields
+/// `prepare_list`): at least one point and at most `Total::SweepPoints`
+/// (`requests::list_length`), each valid, its fields
 /// named `points[i].<field>`.
 fn prepare_list(
     given: Vec<GivenParams>,
     base: ParamsInput,
     errors: &mut ValidationErrors,
 ) -> Option<PointList> {
-    let most = Total::SweepPoints.limit();
-    if given.is_empty() {
-        errors.push("points", "must not be empty");
-        return None;
-    }
-    if given.len() > most {
-        errors.push(
-            "points",
-            format!(
-                "the list has {} points, more than the limit of {most}",
-                given.len()
-            ),
-        );
+    if !requests::list_length(given.len(), errors) {
         return None;
     }
     let before = errors.0.len();

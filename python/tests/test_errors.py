@@ -68,6 +68,15 @@ INVALID = {
         "value_none": {"vary": {"mass": [1, None]}},
         "trajectories_number": {"vary": {"mass": [70]}, "include_trajectories": 1},
         "unknown_axis_field": {"vary": [{"parameter": "mass", "value": [1]}]},
+        # A refused grid has no points to count against the trajectory samples' limit.
+        "bad_axis_and_many_samples": {
+            "vary": [
+                {"parameter": "massy", "values": [1]},
+                {"parameter": "mass", "start": 50, "stop": 90, "steps": 1000},
+            ],
+            "include_trajectories": True,
+            "samples": 2001,
+        },
     },
     "phase_plane": {
         "ranges": {"fall_angle": 2, "theta": (-2, 0, 3), "theta_dot": (-60, 0, 0), "horizon": 0},

@@ -1,8 +1,9 @@
 //! The checks of the study requests, `/sensitivity` and `/optimize`, once their bodies are
 //! decoded: defaults, the fields that belong to another method or constraint kind, names of
 //! inputs and outputs, counts against `limits`, and the studies' own `parse`, every problem named
-//! by its request field; and those of a `/phase-plane` request's portrait. The service
-//! (`src/api/{sensitivity,optimize,phase_plane}.rs`) and the Python package
+//! by its request field; and those of a `/sweep` request's grid, list length and samples, and of
+//! a `/phase-plane` request's portrait. The service
+//! (`src/api/{sensitivity,optimize,sweep,phase_plane}.rs`) and the Python package
 //! (`python/src/request.rs`) each decode a body their own way (JSON bytes, Python objects) into
 //! the plain views here and call these functions, so that both refuse a request with the same
 //! `[{field, message}]` in the same order. The inputs and numerics (`Params::parse`,
@@ -17,6 +18,7 @@ use crate::phase_plane::Grid;
 use crate::sensitivity::{LocalStudy, Method};
 use crate::sobol::{Distribution, SobolInput, SobolStudy};
 use crate::study::Output;
+use crate::sweep::Axis;
 
 /// The periodic tolerance of a constraint that leaves it out, m/s.
 pub const PERIODIC_TOLERANCE: f64 = 1e-6;
@@ -567,6 +569,119 @@ fn constraint(
     }
 }
 
+/// One sweep axis as decoded: `values`, or `start`, `stop` and `steps`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepAxis<'a> {
+    /// `parameter`.
+    pub parameter: &'a str,
+    /// `values`, in the input's unit.
+    pub values: Option<&'a [f64]>,
+    /// `start`.
+    pub start: Option<f64>,
+    /// `stop`.
+    pub stop: Option<f64>,
+    /// `steps`.
+    pub steps: Option<usize>,
+}
+
+/// A `/sweep` request's `vary` as the solver's axes, or `None` with the problems recorded: one
+/// or two axes, each valid ([`crate::sweep::axis`]), setting different inputs, at most
+/// `Total::SweepPoints` points.
+pub fn grid(vary: &[SweepAxis<'_>], errors: &mut ValidationErrors) -> Option<Vec<Axis>> {
+    if vary.is_empty() || vary.len() > 2 {
+        errors.push(
+            "vary",
+            format!(
+                "must have one or two axes, got {} (or give points instead)",
+                vary.len()
+            ),
+        );
+    }
+    let before = errors.0.len();
+    let mut axes = Vec::new();
+    for (i, axis) in vary.iter().enumerate().take(2) {
+        let field = format!("vary[{i}]");
+        match Parameter::parse(axis.parameter) {
+            Ok(parameter) => {
+                if let Some(axis) = crate::sweep::axis(
+                    parameter,
+                    axis.values,
+                    (axis.start, axis.stop, axis.steps),
+                    &field,
+                    errors,
+                ) {
+                    axes.push(axis);
+                }
+            }
+            Err(m) => errors.push(format!("{field}.parameter"), m),
+        }
+    }
+    if let [a, b] = axes.as_slice() {
+        let rate = [Parameter::SpeedStart, Parameter::ThetaDotRearStart];
+        if a.parameter == b.parameter
+            || (rate.contains(&a.parameter) && rate.contains(&b.parameter))
+        {
+            errors.push(
+                "vary[1].parameter",
+                format!(
+                    "must differ from vary[0].parameter ({}): the two would set the same input",
+                    a.parameter.name()
+                ),
+            );
+        }
+    }
+    let points: usize = axes.iter().map(|a| a.values.len()).product();
+    let most = Total::SweepPoints.limit();
+    if points > most {
+        errors.push(
+            "vary",
+            format!("the grid has {points} points, more than the limit of {most}"),
+        );
+    }
+    (errors.0.len() == before && !axes.is_empty()).then_some(axes)
+}
+
+/// Whether a `/sweep` request's list of `len` points has an allowed length (at least one, at
+/// most `Total::SweepPoints`), the problem recorded when not.
+pub fn list_length(len: usize, errors: &mut ValidationErrors) -> bool {
+    let most = Total::SweepPoints.limit();
+    if len == 0 {
+        errors.push("points", "must not be empty");
+        return false;
+    }
+    if len > most {
+        errors.push(
+            "points",
+            format!("the list has {len} points, more than the limit of {most}"),
+        );
+        return false;
+    }
+    true
+}
+
+/// A `/sweep` request's trajectory `samples` (the default when left out), checked, and against
+/// the limit of trajectory samples per sweep when `include`d for `points` points.
+pub fn sweep_samples(
+    points: usize,
+    include: bool,
+    samples: Option<usize>,
+    errors: &mut ValidationErrors,
+) -> usize {
+    let samples = Count::SweepSamples.or_default(samples);
+    Count::SweepSamples.check(errors, "samples", samples);
+    let most = Total::SweepTrajectorySamples.limit();
+    if include && points.saturating_mul(samples) > most {
+        errors.push(
+            "samples",
+            format!(
+                "{points} points of {samples} samples is more than the limit of {most} \
+                 trajectory samples per sweep"
+            ),
+        );
+    }
+    samples
+}
+
 /// A `/phase-plane` request's portrait fields as decoded (`params`, `numerics` and `forcing`
 /// aside).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -732,6 +847,73 @@ mod tests {
         );
         assert!(errors.0[2].message.contains("40 x 40 = 1600 trajectories"));
         assert_eq!(checked.field_time, Some(5.0));
+    }
+
+    fn axis<'a>(parameter: &'a str, values: &'a [f64]) -> SweepAxis<'a> {
+        SweepAxis {
+            parameter,
+            values: Some(values),
+            start: None,
+            stop: None,
+            steps: None,
+        }
+    }
+
+    #[test]
+    fn a_grid_has_one_or_two_axes_on_different_inputs() {
+        let mut errors = ValidationErrors::default();
+        let axes = grid(&[axis("mass", &[60.0, 70.0])], &mut errors).expect("a grid");
+        assert!(errors.0.is_empty());
+        assert_eq!(axes[0].parameter, Parameter::Mass);
+
+        let mut errors = ValidationErrors::default();
+        assert!(grid(&[], &mut errors).is_none());
+        assert_eq!(errors.0[0].field, "vary");
+
+        let mut errors = ValidationErrors::default();
+        let rates = [
+            axis("speed_start", &[1.0]),
+            axis("theta_dot_rear_start", &[-1.0]),
+        ];
+        assert!(grid(&rates, &mut errors).is_none());
+        assert_eq!(errors.0.len(), 1);
+        assert_eq!(errors.0[0].field, "vary[1].parameter");
+
+        let mut errors = ValidationErrors::default();
+        let bad = [axis("massy", &[1.0]), axis("mass", &[70.0])];
+        assert!(grid(&bad, &mut errors).is_none());
+        assert_eq!(errors.0[0].field, "vary[0].parameter");
+
+        let mut errors = ValidationErrors::default();
+        let values: Vec<f64> = (0..101).map(|i| 50.0 + f64::from(i) / 10.0).collect();
+        let big = [axis("mass", &values), axis("gravity", &values[..100])];
+        assert!(grid(&big, &mut errors).is_none());
+        assert!(errors.0[0].message.contains("10100 points"), "{errors:?}");
+    }
+
+    #[test]
+    fn a_sweeps_list_and_samples_are_limited() {
+        let mut errors = ValidationErrors::default();
+        assert!(!list_length(0, &mut errors));
+        assert!(!list_length(Total::SweepPoints.limit() + 1, &mut errors));
+        assert!(list_length(3, &mut errors));
+        assert_eq!(errors.0.len(), 2);
+
+        let mut errors = ValidationErrors::default();
+        assert_eq!(
+            sweep_samples(10, true, None, &mut errors),
+            Count::SweepSamples.or_default(None)
+        );
+        assert!(errors.0.is_empty());
+        sweep_samples(1000, false, Some(2001), &mut errors);
+        assert!(errors.0.is_empty(), "without trajectories no total");
+        sweep_samples(1000, true, Some(2001), &mut errors);
+        assert_eq!(errors.0.len(), 1);
+        assert!(
+            errors.0[0]
+                .message
+                .starts_with("1000 points of 2001 samples")
+        );
     }
 
     #[test]

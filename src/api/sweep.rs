@@ -12,7 +12,6 @@ use utoipa::ToSchema;
 
 use super::decode::decode;
 use super::inputs::{self, Numerics, Params};
-use super::limits::{Count, Total};
 use super::solution::{self, Constraints, Periodicity, Summary, Trajectory};
 use super::units::{self, Units};
 use super::warnings::{self, Warning};
@@ -20,6 +19,7 @@ use super::{
     ApiError, BYTES_PER_POINT, BYTES_PER_SAMPLE, Cost, Endpoint, Lazy, Meta, hash_of, write_lines,
 };
 use double_support_solver::params::Parameter;
+use double_support_solver::requests;
 use double_support_solver::sweep::Axis;
 use double_support_solver::{self as solver, Deadline, SolveOptions, ValidationErrors};
 
@@ -232,18 +232,7 @@ impl Endpoint for PreparedSweep {
             None => 0,
         };
         let include = request.include_trajectories.unwrap_or(false);
-        let samples = Count::SweepSamples.or_default(request.samples);
-        Count::SweepSamples.check(&mut errors, "samples", samples);
-        let most = Total::SweepTrajectorySamples.limit();
-        if include && count.saturating_mul(samples) > most {
-            errors.push(
-                "samples",
-                format!(
-                    "{count} points of {samples} samples is more than the limit of {most} \
-                     trajectory samples per sweep"
-                ),
-            );
-        }
+        let samples = requests::sweep_samples(count, include, request.samples, &mut errors);
         let (numerics, points) = match (numerics, points) {
             (Some(n), Some(p)) if errors.0.is_empty() => (n, p),
             _ => return Err(errors.into()),
@@ -514,74 +503,34 @@ impl PreparedSweep {
     }
 }
 
-/// The axes of a request as a grid over `params`, or `None` with the problems recorded: one or
-/// two axes, each valid, setting different inputs, at most [`Total::SweepPoints`] points.
+/// The axes of a request as a grid over `params`, or `None` with the problems recorded
+/// (`requests::grid`).
 fn prepare_grid(
     vary: &[SweepAxis],
     params: solver::ParamsInput,
     errors: &mut ValidationErrors,
 ) -> Option<Points> {
-    if vary.is_empty() || vary.len() > 2 {
-        errors.push(
-            "vary",
-            format!(
-                "must have one or two axes, got {} (or give points instead)",
-                vary.len()
-            ),
-        );
-    }
-    let before = errors.0.len();
-    let mut axes = Vec::new();
-    for (i, axis) in vary.iter().enumerate().take(2) {
-        if let Some(axis) = prepare_axis(axis, &format!("vary[{i}]"), errors) {
-            axes.push(axis);
-        }
-    }
-    if let [a, b] = axes.as_slice() {
-        let rate = [Parameter::SpeedStart, Parameter::ThetaDotRearStart];
-        if a.parameter == b.parameter
-            || (rate.contains(&a.parameter) && rate.contains(&b.parameter))
-        {
-            errors.push(
-                "vary[1].parameter",
-                format!(
-                    "must differ from vary[0].parameter ({}): the two would set the same input",
-                    a.parameter.name()
-                ),
-            );
-        }
-    }
-    let points: usize = axes.iter().map(|a| a.values.len()).product();
-    let most = Total::SweepPoints.limit();
-    if points > most {
-        errors.push(
-            "vary",
-            format!("the grid has {points} points, more than the limit of {most}"),
-        );
-    }
-    (errors.0.len() == before && !axes.is_empty()).then_some(Points::Grid { params, axes })
+    let views: Vec<requests::SweepAxis<'_>> = vary
+        .iter()
+        .map(|a| requests::SweepAxis {
+            parameter: &a.parameter,
+            values: a.values.as_deref(),
+            start: a.start,
+            stop: a.stop,
+            steps: a.steps,
+        })
+        .collect();
+    requests::grid(&views, errors).map(|axes| Points::Grid { params, axes })
 }
 
 /// A request's list of points over `params`, or `None` with the problems recorded: at least one
-/// point and at most [`Total::SweepPoints`], each valid, its fields named `points[i].<field>`.
+/// point and at most `Total::SweepPoints` (`requests::list_length`), each valid, its fields named `points[i].<field>`.
 fn prepare_list(
     list: &[Params],
     params: solver::ParamsInput,
     errors: &mut ValidationErrors,
 ) -> Option<Points> {
-    let most = Total::SweepPoints.limit();
-    if list.is_empty() {
-        errors.push("points", "must not be empty");
-        return None;
-    }
-    if list.len() > most {
-        errors.push(
-            "points",
-            format!(
-                "the list has {} points, more than the limit of {most}",
-                list.len()
-            ),
-        );
+    if !requests::list_length(list.len(), errors) {
         return None;
     }
     let before = errors.0.len();
@@ -601,24 +550,6 @@ fn prepare_list(
         inputs.push(input);
     }
     (errors.0.len() == before).then_some(Points::List { inputs, values })
-}
-
-/// One axis of a request as the solver's axis, or `None` with its problems recorded.
-fn prepare_axis(axis: &SweepAxis, field: &str, errors: &mut ValidationErrors) -> Option<Axis> {
-    let parameter = match Parameter::parse(&axis.parameter) {
-        Ok(p) => p,
-        Err(m) => {
-            errors.push(format!("{field}.parameter"), m);
-            return None;
-        }
-    };
-    double_support_solver::sweep::axis(
-        parameter,
-        axis.values.as_deref(),
-        (axis.start, axis.stop, axis.steps),
-        field,
-        errors,
-    )
 }
 
 /// The columns of a point's CSV row after its index, values and `status`: the JSON path of
