@@ -597,7 +597,8 @@ class Sensitivity(_Study):
     - ``rows``: the rows of either; ``to_pandas()``: them as a tidy table, one row per
       input × output.
     - ``units``, ``warnings`` (of ``params``) and ``inputs`` (the complete request, every
-      default filled in; also ``request``).
+      default filled in but a normal range's truncation, which stays as given; also
+      ``request``).
     """
 
     __slots__ = ()

@@ -112,6 +112,13 @@ def test_a_study_gives_the_same_figures_everywhere(
     assert local.warnings == remote.warnings == expected["warnings"]
     assert local.units == remote.units == expected["units"]
     assert_identical(local.request, remote.request)
+    # The client's tables are the local ones.
+    parts = ["starts", "path", "optimum", "constraints"] if endpoint == "optimize" else [None]
+    for part in parts:
+        args = () if part is None else (part,)
+        mine, theirs = local.to_pandas(*args), remote.to_pandas(*args)
+        assert mine.equals(theirs), part
+        assert list(mine.columns) == list(theirs.columns) and mine.attrs == theirs.attrs
 
 
 @pytest.mark.parametrize(
