@@ -5,18 +5,22 @@
 //! Python tests hold the two to the same errors, field by field, for every check here.
 //!
 //! The ranges, limits, defaults and messages are the solver crate's tables (`Params::parse`,
-//! `Numerics::parse`, `Parameter`, `limits::{Count, Total, PortraitSetting}`), which the service
-//! reads too; what is repeated here is the order of the checks.
+//! `Numerics::parse`, `Parameter`, `limits::{Count, Total}`), which the service reads too; the
+//! checks of a sweep's axis, a portrait and the studies are the solver crate's functions that the
+//! service calls (`sweep::axis`, `requests::{portrait, sensitivity, optimize}`); what is repeated
+//! here is the rest of `/solve`'s and `/sweep`'s checks and their order.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use double_support_solver::limits::{
-    Count, FALL_ANGLE, HORIZON, PortraitSetting, THETA_DOT_GRID, THETA_GRID, Total,
-};
+use double_support_solver::limits::Count;
+use double_support_solver::optimize::{Constraint, Goal, Problem, Relation};
 use double_support_solver::params::{Force, FrontForceEnd, NumericsInput, Parameter, ParamsInput};
 use double_support_solver::periodic::PeriodicParameter;
 use double_support_solver::phase_plane::{Forcing, Grid, PortraitSpec};
+use double_support_solver::requests::{self, ConstraintKind};
+use double_support_solver::sensitivity::Method;
+use double_support_solver::study::Output;
 use double_support_solver::sweep::Axis;
 use double_support_solver::{Numerics, Params, SolveOptions, ValidationErrors, params};
 
@@ -584,24 +588,6 @@ fn decode_axis(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<AxisGiven> {
     Ok(axis)
 }
 
-/// One axis checked (the service's `prepare_axis`).
-fn prepare_axis(axis: &AxisGiven, field: &str, errors: &mut ValidationErrors) -> Option<Axis> {
-    let parameter = match Parameter::parse(&axis.parameter) {
-        Ok(p) => p,
-        Err(m) => {
-            errors.push(format!("{field}.parameter"), m);
-            return None;
-        }
-    };
-    double_support_solver::sweep::axis(
-        parameter,
-        axis.values.as_deref(),
-        (axis.start, axis.stop, axis.steps),
-        field,
-        errors,
-    )
-}
-
 /// Decodes and validates a `/sweep` body (the service's `PreparedSweep::prepare`).
 pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
     let m = Members::of(
@@ -665,60 +651,29 @@ pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
         Some(points) if !both => Some(prepare_list(points, base, &mut errors)),
         _ => None,
     };
-    if list.is_none() && !both && (vary.is_empty() || vary.len() > 2) {
-        errors.push(
-            "vary",
-            format!(
-                "must have one or two axes, got {} (or give points instead)",
-                vary.len()
-            ),
-        );
-    }
-    let mut axes = Vec::new();
-    for (i, axis) in vary.iter().enumerate().take(2) {
-        if let Some(axis) = prepare_axis(axis, &format!("vary[{i}]"), &mut errors) {
-            axes.push(axis);
-        }
-    }
-    if let [a, b] = axes.as_slice() {
-        let rate = [Parameter::SpeedStart, Parameter::ThetaDotRearStart];
-        if a.parameter == b.parameter
-            || (rate.contains(&a.parameter) && rate.contains(&b.parameter))
-        {
-            errors.push(
-                "vary[1].parameter",
-                format!(
-                    "must differ from vary[0].parameter ({}): the two would set the same input",
-                    a.parameter.name()
-                ),
-            );
-        }
-    }
-    let points: usize = match &list {
-        Some(Some(l)) => l.inputs.len(),
-        Some(None) => 0,
-        None => axes.iter().map(|a| a.values.len()).product(),
+    // A grid when no list was given (the service's `prepare_grid`).
+    let axes = if list.is_none() && !both {
+        let views: Vec<requests::SweepAxis<'_>> = vary
+            .iter()
+            .map(|a| requests::SweepAxis {
+                parameter: &a.parameter,
+                values: a.values.as_deref(),
+                start: a.start,
+                stop: a.stop,
+                steps: a.steps,
+            })
+            .collect();
+        requests::grid(&views, &mut errors)
+    } else {
+        None
     };
-    let most = Total::SweepPoints.limit();
-    if list.is_none() && points > most {
-        errors.push(
-            "vary",
-            format!("the grid has {points} points, more than the limit of {most}"),
-        );
-    }
+    let points: usize = match (&list, &axes) {
+        (Some(Some(l)), _) => l.inputs.len(),
+        (None, Some(axes)) => axes.iter().map(|a| a.values.len()).product(),
+        _ => 0,
+    };
     let include_trajectories = include.unwrap_or(false);
-    let samples = Count::SweepSamples.or_default(samples);
-    Count::SweepSamples.check(&mut errors, "samples", samples);
-    let most = Total::SweepTrajectorySamples.limit();
-    if include_trajectories && points.saturating_mul(samples) > most {
-        errors.push(
-            "samples",
-            format!(
-                "{points} points of {samples} samples is more than the limit of {most} \
-                 trajectory samples per sweep"
-            ),
-        );
-    }
+    let samples = requests::sweep_samples(points, include_trajectories, samples, &mut errors);
     let numerics = match numerics {
         Some(n) if errors.0.is_empty() => n,
         _ => return Err(errors),
@@ -727,7 +682,7 @@ pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
         base,
         numerics_input,
         numerics,
-        axes,
+        axes: axes.unwrap_or_default(),
         list: list.flatten(),
         include_trajectories,
         samples,
@@ -735,26 +690,15 @@ pub fn prepare_sweep(body: &Bound<'_, PyAny>) -> Result<Sweep, Refused> {
 }
 
 /// A request's list of points over `base`, or `None` with the problems recorded (the service's
-/// `prepare_list`): at least one point and at most `Total::SweepPoints`, each valid, its fields
+/// `prepare_list`): at least one point and at most `Total::SweepPoints`
+/// (`requests::list_length`), each valid, its fields
 /// named `points[i].<field>`.
 fn prepare_list(
     given: Vec<GivenParams>,
     base: ParamsInput,
     errors: &mut ValidationErrors,
 ) -> Option<PointList> {
-    let most = Total::SweepPoints.limit();
-    if given.is_empty() {
-        errors.push("points", "must not be empty");
-        return None;
-    }
-    if given.len() > most {
-        errors.push(
-            "points",
-            format!(
-                "the list has {} points, more than the limit of {most}",
-                given.len()
-            ),
-        );
+    if !requests::list_length(given.len(), errors) {
         return None;
     }
     let before = errors.0.len();
@@ -915,53 +859,26 @@ pub fn prepare_phase_plane(body: &Bound<'_, PyAny>) -> Result<PhasePlane, Refuse
 
     let input = given.resolve();
     let inputs = validate_inputs(&input, &numerics_input, field, &mut errors);
-    let fall_angle = fall_angle.unwrap_or(FALL_ANGLE);
-    PortraitSetting::FallAngle
-        .range()
-        .check(&mut errors, "fall_angle", fall_angle);
-    let horizon = horizon.unwrap_or(HORIZON);
-    PortraitSetting::Horizon
-        .range()
-        .check(&mut errors, "horizon", horizon);
-    let theta = theta.unwrap_or(Grid {
-        min: THETA_GRID.min,
-        max: THETA_GRID.max,
-        steps: THETA_GRID.steps,
-    });
-    let theta_dot = theta_dot.unwrap_or(Grid {
-        min: THETA_DOT_GRID.min,
-        max: THETA_DOT_GRID.max,
-        steps: THETA_DOT_GRID.steps,
-    });
-    for (name, setting, g) in [
-        ("theta", PortraitSetting::Theta, theta),
-        ("theta_dot", PortraitSetting::ThetaDot, theta_dot),
-    ] {
-        let range = setting.range_judged(fall_angle, horizon);
-        range.check(&mut errors, &format!("{name}.min"), g.min);
-        range.check(&mut errors, &format!("{name}.max"), g.max);
-        Count::GridSteps.check(&mut errors, &format!("{name}.steps"), g.steps);
-    }
-    let trajectories = theta.steps.saturating_mul(theta_dot.steps);
-    let most = Total::Trajectories.limit();
-    if trajectories > most {
-        errors.push(
-            "theta_dot.steps",
-            format!(
-                "{} x {} = {trajectories} trajectories is more than the limit of {most}",
-                theta.steps, theta_dot.steps
-            ),
-        );
-    }
-    let samples = Count::PortraitSamples.or_default(samples);
-    Count::PortraitSamples.check(&mut errors, "samples", samples);
-    let field_steps = Count::FieldSteps.or_default(field_steps);
-    Count::FieldSteps.check(&mut errors, "field_steps", field_steps);
-    if let Some(t) = field_time {
-        PortraitSetting::FieldTime
-            .range_judged(fall_angle, horizon)
-            .check(&mut errors, "field_time", t);
-    }
+    let requests::CheckedPortrait {
+        theta,
+        theta_dot,
+        horizon,
+        fall_angle,
+        samples,
+        field_steps,
+        field_time,
+    } = requests::portrait(
+        &requests::Portrait {
+            theta,
+            theta_dot,
+            horizon,
+            fall_angle,
+            samples,
+            field_steps,
+            field_time,
+        },
+        &mut errors,
+    );
     let ramp = forcing.as_deref() != Some("none");
     let (params, numerics) = match inputs {
         Some(pair) if errors.0.is_empty() => pair,
@@ -981,4 +898,530 @@ pub fn prepare_phase_plane(body: &Bound<'_, PyAny>) -> Result<PhasePlane, Refuse
         field_steps,
         field_time,
     })
+}
+
+/// A Sobol range as decoded, owned.
+#[derive(Debug, Clone)]
+pub struct RangeGiven {
+    parameter: String,
+    normal: bool,
+    low: Option<f64>,
+    high: Option<f64>,
+    mean: Option<f64>,
+    sd: Option<f64>,
+}
+
+fn decode_range(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<RangeGiven> {
+    let mut parameter = None;
+    let mut r = RangeGiven {
+        parameter: String::new(),
+        normal: false,
+        low: None,
+        high: None,
+        mean: None,
+        sd: None,
+    };
+    for (key, member) in decode::object(
+        path,
+        value,
+        &["parameter", "distribution", "low", "high", "mean", "sd"],
+    )? {
+        let at = path.key(&key);
+        match key.as_str() {
+            "parameter" => parameter = Some(decode::string(&at, &member)?),
+            "distribution" => {
+                r.normal =
+                    decode::required_choice(&at, &member, &["uniform", "normal"])? == "normal"
+            }
+            "low" => r.low = decode::number(&at, &member)?,
+            "high" => r.high = decode::number(&at, &member)?,
+            "mean" => r.mean = decode::number(&at, &member)?,
+            _ => r.sd = decode::number(&at, &member)?,
+        }
+    }
+    r.parameter = parameter.ok_or_else(|| decode::missing(path, "parameter"))?;
+    Ok(r)
+}
+
+/// A validated `/sensitivity` body.
+#[derive(Debug, Clone)]
+pub struct Sensitivity {
+    /// The base point, complete.
+    pub input: ParamsInput,
+    /// The complete numerics.
+    pub numerics_input: NumericsInput,
+    /// The base point, validated.
+    pub params: Params,
+    /// Validated settings.
+    pub numerics: Numerics,
+    /// The Sobol ranges as given.
+    ranges: Vec<RangeGiven>,
+    /// The checked study and the request's fields with their defaults.
+    pub checked: requests::CheckedSensitivity,
+}
+
+impl Sensitivity {
+    /// The study to run.
+    pub fn study(&self) -> &requests::SensitivityStudy {
+        self.checked.study.as_ref().expect("a checked study")
+    }
+
+    /// The request with every default filled in, as a body (the fields of the other method
+    /// left out).
+    pub fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let c = &self.checked;
+        d.set_item("params", params_dict(py, &self.input)?)?;
+        d.set_item("numerics", numerics_dict(py, &self.numerics_input)?)?;
+        let sobol = matches!(self.study(), requests::SensitivityStudy::Sobol(_));
+        d.set_item("method", if sobol { "sobol" } else { "local" })?;
+        let outputs: Vec<&str> = c.outputs.iter().map(|o| o.name()).collect();
+        d.set_item("outputs", outputs)?;
+        if let Some(inputs) = &c.inputs {
+            let names: Vec<&str> = inputs.iter().map(|p| p.name()).collect();
+            d.set_item("inputs", names)?;
+        }
+        if let Some(m) = c.derivatives {
+            d.set_item(
+                "derivatives",
+                match m {
+                    Method::Exact => "exact",
+                    Method::Differences => "differences",
+                },
+            )?;
+        }
+        if sobol {
+            let ranges = PyList::empty(py);
+            for r in &self.ranges {
+                let range = PyDict::new(py);
+                range.set_item("parameter", &r.parameter)?;
+                range.set_item("distribution", if r.normal { "normal" } else { "uniform" })?;
+                for (name, v) in [
+                    ("low", r.low),
+                    ("high", r.high),
+                    ("mean", r.mean),
+                    ("sd", r.sd),
+                ] {
+                    if let Some(v) = v {
+                        range.set_item(name, v)?;
+                    }
+                }
+                ranges.append(range)?;
+            }
+            d.set_item("ranges", ranges)?;
+            d.set_item("samples", c.samples)?;
+            d.set_item("seed", c.seed)?;
+            d.set_item("resamples", c.resamples)?;
+        }
+        Ok(d)
+    }
+}
+
+/// Decodes and validates a `/sensitivity` body (the service's `PreparedSensitivity::prepare`,
+/// whose checks past decoding are `requests::sensitivity`, called here too).
+pub fn prepare_sensitivity(body: &Bound<'_, PyAny>) -> Result<Sensitivity, Refused> {
+    let m = Members::of(
+        body,
+        &[
+            "params",
+            "numerics",
+            "method",
+            "outputs",
+            "inputs",
+            "derivatives",
+            "ranges",
+            "samples",
+            "seed",
+            "resamples",
+        ],
+    )?;
+    let root = Path::root();
+    let mut given = GivenParams::default();
+    let mut numerics_input = NumericsInput::default();
+    let mut sobol = false;
+    let (mut outputs, mut inputs, mut derivatives, mut ranges) = (None, None, None, None);
+    let (mut samples, mut seed, mut resamples) = (None, None, None);
+    // Member by member in the body's order: the first wrong type stops, as serde's reading does.
+    for (key, member) in &m.0 {
+        let at = root.key(key);
+        let decoded: Decoded<()> = (|| {
+            match key.as_str() {
+                "params" => given = decode_params(&at, Some(member))?,
+                "numerics" => numerics_input = decode_numerics(&at, Some(member))?,
+                "method" => {
+                    sobol = decode::required_choice(&at, member, &["local", "sobol"])? == "sobol"
+                }
+                "outputs" => outputs = decode::strings(&at, member)?,
+                "inputs" => inputs = decode::strings(&at, member)?,
+                "derivatives" => {
+                    derivatives = decode::choice(&at, member, &["exact", "differences"])?.map(|m| {
+                        if m == "exact" {
+                            Method::Exact
+                        } else {
+                            Method::Differences
+                        }
+                    })
+                }
+                "ranges" => {
+                    ranges = match decode::list(&at, member)? {
+                        None => None,
+                        Some(items) => Some(
+                            items
+                                .iter()
+                                .enumerate()
+                                .map(|(i, v)| decode_range(&at.index(i), v))
+                                .collect::<Decoded<Vec<_>>>()?,
+                        ),
+                    }
+                }
+                "samples" => samples = decode::count(&at, member)?,
+                "seed" => seed = decode::unsigned32(&at, member)?,
+                _ => resamples = decode::count(&at, member)?,
+            }
+            Ok(())
+        })();
+        decoded.map_err(refused)?;
+    }
+    let input = given.resolve();
+    let mut errors = ValidationErrors::default();
+    let valid = validate_inputs(&input, &numerics_input, "params", &mut errors);
+    let views: Vec<requests::SobolRange<'_>> = ranges
+        .iter()
+        .flatten()
+        .map(|r: &RangeGiven| requests::SobolRange {
+            parameter: &r.parameter,
+            normal: r.normal,
+            low: r.low,
+            high: r.high,
+            mean: r.mean,
+            sd: r.sd,
+        })
+        .collect();
+    let checked = requests::sensitivity(
+        &input,
+        &requests::Sensitivity {
+            sobol,
+            outputs: outputs.as_deref(),
+            inputs: inputs.as_deref(),
+            derivatives,
+            ranges: ranges.as_ref().map(|_| views.as_slice()),
+            samples,
+            seed,
+            resamples,
+        },
+        &mut errors,
+    );
+    match valid {
+        Some((params, numerics)) if errors.0.is_empty() && checked.study.is_some() => {
+            Ok(Sensitivity {
+                input,
+                numerics_input,
+                params,
+                numerics,
+                ranges: ranges.unwrap_or_default(),
+                checked,
+            })
+        }
+        _ => Err(errors),
+    }
+}
+
+/// One optimiser input as decoded.
+#[derive(Debug, Clone)]
+struct InputGiven {
+    parameter: String,
+    low: f64,
+    high: f64,
+}
+
+fn decode_input(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<InputGiven> {
+    let (mut parameter, mut low, mut high) = (None, None, None);
+    for (key, member) in decode::object(path, value, &["parameter", "low", "high"])? {
+        let at = path.key(&key);
+        match key.as_str() {
+            "parameter" => parameter = Some(decode::string(&at, &member)?),
+            "low" => low = Some(decode::required_number(&at, &member)?),
+            _ => high = Some(decode::required_number(&at, &member)?),
+        }
+    }
+    Ok(InputGiven {
+        parameter: parameter.ok_or_else(|| decode::missing(path, "parameter"))?,
+        low: low.ok_or_else(|| decode::missing(path, "low"))?,
+        high: high.ok_or_else(|| decode::missing(path, "high"))?,
+    })
+}
+
+/// One constraint as decoded.
+#[derive(Debug, Clone)]
+struct ConstraintGiven {
+    kind: ConstraintKind,
+    tolerance: Option<f64>,
+    output: Option<String>,
+    relation: Option<Relation>,
+    value: Option<f64>,
+}
+
+fn decode_constraint(path: &Path, value: &Bound<'_, PyAny>) -> Decoded<ConstraintGiven> {
+    let mut kind = None;
+    let mut c = ConstraintGiven {
+        kind: ConstraintKind::Feasible,
+        tolerance: None,
+        output: None,
+        relation: None,
+        value: None,
+    };
+    for (key, member) in decode::object(
+        path,
+        value,
+        &["kind", "tolerance", "output", "relation", "value"],
+    )? {
+        let at = path.key(&key);
+        match key.as_str() {
+            "kind" => {
+                kind = Some(
+                    match decode::required_choice(
+                        &at,
+                        &member,
+                        &["feasible", "periodic", "output"],
+                    )?
+                    .as_str()
+                    {
+                        "feasible" => ConstraintKind::Feasible,
+                        "periodic" => ConstraintKind::Periodic,
+                        _ => ConstraintKind::Output,
+                    },
+                )
+            }
+            "tolerance" => c.tolerance = decode::number(&at, &member)?,
+            "output" => {
+                c.output = if member.is_none() {
+                    None
+                } else {
+                    Some(decode::string(&at, &member)?)
+                }
+            }
+            "relation" => {
+                c.relation = decode::choice(&at, &member, &["<=", ">="])?.map(|r| {
+                    if r == "<=" {
+                        Relation::AtMost
+                    } else {
+                        Relation::AtLeast
+                    }
+                })
+            }
+            _ => c.value = decode::number(&at, &member)?,
+        }
+    }
+    c.kind = kind.ok_or_else(|| decode::missing(path, "kind"))?;
+    Ok(c)
+}
+
+/// A validated `/optimize` body.
+#[derive(Debug, Clone)]
+pub struct Optimize {
+    /// The fixed inputs, complete (the optimum is these with the variables set).
+    pub input: ParamsInput,
+    /// The complete numerics.
+    pub numerics_input: NumericsInput,
+    /// The fixed inputs, validated.
+    pub params: Params,
+    /// Validated settings.
+    pub numerics: Numerics,
+    /// Maximise (else minimise).
+    pub maximize: bool,
+    /// The checked problem and the request's fields with their defaults.
+    pub checked: requests::CheckedOptimize,
+}
+
+impl Optimize {
+    /// The problem to solve.
+    pub fn problem(&self) -> &Problem {
+        self.checked.problem.as_ref().expect("a checked problem")
+    }
+
+    /// The objective.
+    pub fn objective(&self) -> Output {
+        self.checked.objective.expect("a checked objective")
+    }
+
+    /// The request with every default filled in, as a body.
+    pub fn canonical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let c = &self.checked;
+        d.set_item("params", params_dict(py, &self.input)?)?;
+        d.set_item("numerics", numerics_dict(py, &self.numerics_input)?)?;
+        d.set_item(
+            "goal",
+            if self.maximize {
+                "maximize"
+            } else {
+                "minimize"
+            },
+        )?;
+        d.set_item("objective", self.objective().name())?;
+        let inputs = PyList::empty(py);
+        for v in &c.variables {
+            let i = PyDict::new(py);
+            i.set_item("parameter", v.parameter.name())?;
+            i.set_item("low", v.low)?;
+            i.set_item("high", v.high)?;
+            inputs.append(i)?;
+        }
+        d.set_item("inputs", inputs)?;
+        let constraints = PyList::empty(py);
+        for k in &c.constraints {
+            let spec = PyDict::new(py);
+            match *k {
+                Constraint::Feasible => spec.set_item("kind", "feasible")?,
+                Constraint::Periodic { tolerance } => {
+                    spec.set_item("kind", "periodic")?;
+                    spec.set_item("tolerance", tolerance)?;
+                }
+                Constraint::Output {
+                    output,
+                    relation,
+                    value,
+                } => {
+                    spec.set_item("kind", "output")?;
+                    spec.set_item("output", output.name())?;
+                    spec.set_item(
+                        "relation",
+                        match relation {
+                            Relation::AtMost => "<=",
+                            Relation::AtLeast => ">=",
+                        },
+                    )?;
+                    spec.set_item("value", value)?;
+                }
+            }
+            constraints.append(spec)?;
+        }
+        d.set_item("constraints", constraints)?;
+        d.set_item("starts", c.starts)?;
+        d.set_item("max_evaluations", c.max_evaluations)?;
+        d.set_item("xtol", c.xtol)?;
+        d.set_item("samples", c.samples)?;
+        Ok(d)
+    }
+}
+
+/// Decodes and validates an `/optimize` body (the service's `PreparedOptimize::prepare`, whose
+/// checks past decoding are `requests::optimize`, called here too).
+pub fn prepare_optimize(body: &Bound<'_, PyAny>) -> Result<Optimize, Refused> {
+    let m = Members::of(
+        body,
+        &[
+            "params",
+            "numerics",
+            "goal",
+            "objective",
+            "inputs",
+            "constraints",
+            "starts",
+            "max_evaluations",
+            "xtol",
+            "samples",
+        ],
+    )?;
+    let root = Path::root();
+    let mut given = GivenParams::default();
+    let mut numerics_input = NumericsInput::default();
+    let mut maximize = false;
+    let mut objective = None;
+    let mut inputs: Vec<InputGiven> = Vec::new();
+    let mut constraints: Vec<ConstraintGiven> = Vec::new();
+    let (mut starts, mut max_evaluations, mut xtol, mut samples) = (None, None, None, None);
+    // Member by member in the body's order: the first wrong type stops, as serde's reading does.
+    for (key, member) in &m.0 {
+        let at = root.key(key);
+        let decoded: Decoded<()> = (|| {
+            match key.as_str() {
+                "params" => given = decode_params(&at, Some(member))?,
+                "numerics" => numerics_input = decode_numerics(&at, Some(member))?,
+                "goal" => {
+                    maximize = decode::required_choice(&at, member, &["minimize", "maximize"])?
+                        == "maximize"
+                }
+                "objective" => {
+                    objective = if member.is_none() {
+                        None
+                    } else {
+                        Some(decode::string(&at, member)?)
+                    }
+                }
+                "inputs" => {
+                    inputs = decode::required_list(&at, member)?
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| decode_input(&at.index(i), v))
+                        .collect::<Decoded<_>>()?
+                }
+                "constraints" => {
+                    constraints = decode::required_list(&at, member)?
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| decode_constraint(&at.index(i), v))
+                        .collect::<Decoded<_>>()?
+                }
+                "starts" => starts = decode::count(&at, member)?,
+                "max_evaluations" => max_evaluations = decode::count(&at, member)?,
+                "xtol" => xtol = decode::number(&at, member)?,
+                _ => samples = decode::count(&at, member)?,
+            }
+            Ok(())
+        })();
+        decoded.map_err(refused)?;
+    }
+    let input = given.resolve();
+    let mut errors = ValidationErrors::default();
+    let valid = validate_inputs(&input, &numerics_input, "params", &mut errors);
+    let input_views: Vec<requests::InputSpec<'_>> = inputs
+        .iter()
+        .map(|i| requests::InputSpec {
+            parameter: &i.parameter,
+            low: i.low,
+            high: i.high,
+        })
+        .collect();
+    let constraint_views: Vec<requests::ConstraintSpec<'_>> = constraints
+        .iter()
+        .map(|c| requests::ConstraintSpec {
+            kind: c.kind,
+            tolerance: c.tolerance,
+            output: c.output.as_deref(),
+            relation: c.relation,
+            value: c.value,
+        })
+        .collect();
+    let checked = requests::optimize(
+        &input,
+        &requests::Optimize {
+            goal: if maximize {
+                Goal::Maximize
+            } else {
+                Goal::Minimize
+            },
+            objective: objective.as_deref(),
+            inputs: &input_views,
+            constraints: &constraint_views,
+            starts,
+            max_evaluations,
+            xtol,
+            samples,
+        },
+        &mut errors,
+    );
+    match valid {
+        Some((params, numerics)) if errors.0.is_empty() && checked.problem.is_some() => {
+            Ok(Optimize {
+                input,
+                numerics_input,
+                params,
+                numerics,
+                maximize,
+                checked,
+            })
+        }
+        _ => Err(errors),
+    }
 }
