@@ -315,8 +315,11 @@ fn past_the_connection_cap_new_connections_wait_and_those_served_are_not_hurt() 
         waited >= freed.mul_f64(0.8) && opened.elapsed() < Duration::from_secs(5),
         "waited {waited:?}"
     );
+    // Not held up behind the waiting connection: that would take until the silent ones are
+    // closed, 1.8 s. The bound leaves room for a busy test machine (one request took 50+ ms
+    // while other test binaries compiled), far below that.
     assert!(
-        worst < Duration::from_millis(50),
+        worst < Duration::from_millis(250),
         "served at worst {worst:?}"
     );
 }
