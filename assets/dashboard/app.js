@@ -1438,7 +1438,7 @@ async function runOptimize() {
     ],
     hlines: [{ y: o.objective.value }],
   });
-  const input = o.inputs[0];
+  const input = o.optimum[0];
   lastOptimum = { parameter: input.parameter, value: input.value };
   $("optimize-load").disabled = o.outcome !== "optimal";
   const unit = UNITS[input.parameter] ? ` ${UNITS[input.parameter]}` : "";

@@ -89,7 +89,12 @@ class Client(Calls):
         except ValueError:
             document = None
         if response.status_code == 200 and isinstance(document, dict):
-            return _RESULTS[endpoint](wire=document, inputs=_inputs(endpoint, body))
+            # The service's own account of the request it answered; the in-process one for
+            # an answer without it (an older service).
+            inputs = document.get("inputs")
+            if not isinstance(inputs, dict):
+                inputs = _inputs(endpoint, body)
+            return _RESULTS[endpoint](wire=document, inputs=inputs)
         problem = document if isinstance(document, dict) else {}
         kind = str(problem.get("type", ""))
         if response.status_code == 422 and kind.endswith(":invalid-input"):

@@ -571,13 +571,14 @@ class _Study:
         return self._cache["warnings"]
 
     @property
-    def request(self) -> Dict[str, Any]:
-        """The complete request, every default filled in, as a request body."""
-        if "request" not in self._cache:
-            self._cache["request"] = (
+    def inputs(self) -> Dict[str, Any]:
+        """The complete request, every default filled in, as a request body: passed back as
+        keyword arguments (or posted), it gives the same answer."""
+        if "inputs" not in self._cache:
+            self._cache["inputs"] = (
                 self._native.inputs() if self._native is not None else self._inputs
             )
-        return self._cache["request"]
+        return self._cache["inputs"]
 
 
 class Sensitivity(_Study):
@@ -597,8 +598,7 @@ class Sensitivity(_Study):
     - ``rows``: the rows of either; ``to_pandas()``: them as a tidy table, one row per
       input × output.
     - ``units``, ``warnings`` (of ``params``) and ``inputs`` (the complete request, every
-      default filled in but a normal range's truncation, which stays as given; also
-      ``request``).
+      default filled in but a normal range's truncation, which stays as given).
     """
 
     __slots__ = ()
@@ -624,11 +624,6 @@ class Sensitivity(_Study):
         part = self.local if self.method == "local" else self.sobol
         return list(part["rows"])  # type: ignore[index]
 
-    @property
-    def inputs(self) -> Dict[str, Any]:
-        """The complete request, every default filled in (as ``request``)."""
-        return self.request
-
     def to_pandas(self) -> Any:
         """The rows as a DataFrame, one row per input × output, in the answer's order, with the
         columns of its CSV form: local ``input, output, input_value, output_value, derivative,
@@ -648,8 +643,13 @@ class Sensitivity(_Study):
         return frame
 
     def to_dict(self) -> Dict[str, Any]:
-        """The answer as the HTTP API writes it, without ``units``, ``warnings`` and ``meta``."""
-        return {k: v for k, v in self._raw().items() if k not in ("meta", "units", "warnings")}
+        """The answer as the HTTP API writes it, without ``units``, ``warnings``, ``inputs`` and
+        ``meta`` (each a property of its own)."""
+        return {
+            k: v
+            for k, v in self._raw().items()
+            if k not in ("meta", "units", "warnings", "inputs")
+        }
 
     def __repr__(self) -> str:
         return f"<Sensitivity method={self.method!r} rows={len(self.rows)}>"
@@ -661,8 +661,8 @@ class Optimization(_Study):
     - ``outcome``: ``"optimal"`` or ``"infeasible"``; ``infeasible``: for the latter, the
       ``constraint`` no point met and its best ``margin`` (negative), else None.
     - ``goal``; ``objective``: ``{output, value, unit}`` at the answer.
-    - ``inputs``: the inputs at the answer, each ``{parameter, value, at_bound}`` (in its unit,
-      ``units["inputs.<name>"]``).
+    - ``optimum``: the varied inputs at the answer, each ``{parameter, value, at_bound}`` (in
+      its unit, ``units["optimum.<name>"]``).
     - ``constraints``: each ``{name, value, margin, met}`` at the answer (``feasible`` as its two
       parts).
     - ``iterations`` (of the start that found the answer), ``evaluations`` (solves in all),
@@ -670,7 +670,7 @@ class Optimization(_Study):
       ``feasible``, ``evaluations``, ``stop``), ``path`` (every evaluation, columnar).
     - ``solution``: the :class:`Solution` at the optimum (its ``inputs`` the ``solve()``
       request that gives it, its ``warnings`` the optimum's own).
-    - ``warnings`` (of the fixed ``params``), ``units``, ``request`` (the complete request,
+    - ``warnings`` (of the fixed ``params``), ``units``, ``inputs`` (the complete request,
       every default filled in).
     - ``to_pandas(part)``: ``"starts"`` (default), ``"path"``, ``"optimum"`` or
       ``"constraints"`` as a DataFrame.
@@ -702,9 +702,10 @@ class Optimization(_Study):
         return self._get("objective")
 
     @property
-    def inputs(self) -> List[Dict[str, Any]]:
-        """The inputs at the answer: ``parameter``, ``value`` (in its unit), ``at_bound``."""
-        return self._get("inputs")
+    def optimum(self) -> List[Dict[str, Any]]:
+        """The varied inputs at the answer: ``parameter``, ``value`` (in its unit),
+        ``at_bound``."""
+        return self._get("optimum")
 
     @property
     def constraints(self) -> List[Dict[str, Any]]:
@@ -751,7 +752,7 @@ class Optimization(_Study):
         return self._cache["solution"]
 
     def _names(self) -> List[str]:
-        return [i["parameter"] for i in self.inputs]
+        return [i["parameter"] for i in self.optimum]
 
     def to_pandas(self, part: str = "starts") -> Any:
         """A part of the answer as a DataFrame (``df.attrs["units"]`` has the units). Needs
@@ -770,7 +771,7 @@ class Optimization(_Study):
         pd = _pandas()
         names = self._names()
         units = self.units
-        input_units = {n: units.get(f"inputs.{n}") for n in names}
+        input_units = {n: units.get(f"optimum.{n}") for n in names}
         objective_unit = units.get("objective.value")
         if part == "starts":
             starts = self.starts
@@ -802,9 +803,9 @@ class Optimization(_Study):
             frame = pd.DataFrame(
                 {
                     "parameter": names,
-                    "value": [i["value"] for i in self.inputs],
+                    "value": [i["value"] for i in self.optimum],
                     "unit": [input_units[n] for n in names],
-                    "at_bound": [i["at_bound"] for i in self.inputs],
+                    "at_bound": [i["at_bound"] for i in self.optimum],
                 }
             )
             frame.attrs["units"] = dict(input_units)
@@ -822,11 +823,11 @@ class Optimization(_Study):
 
     def to_dict(self) -> Dict[str, Any]:
         """The answer as the HTTP API writes it, without ``solution`` (see ``solution``),
-        ``units``, ``warnings`` and ``meta``."""
+        ``units``, ``warnings``, ``inputs`` and ``meta``."""
         return {
             k: v
             for k, v in self._raw().items()
-            if k not in ("meta", "units", "warnings", "solution")
+            if k not in ("meta", "units", "warnings", "inputs", "solution")
         }
 
     def __repr__(self) -> str:

@@ -454,7 +454,7 @@ fn stop<'py>(py: Python<'py>, s: Stop) -> Dict<'py> {
 }
 
 /// An `/optimize` answer but its `solution` (an object of its own), `warnings` and `meta`:
-/// `outcome`, `infeasible`, `goal`, `objective`, `inputs`, `constraints`, `iterations`,
+/// `outcome`, `infeasible`, `goal`, `objective`, `optimum`, `constraints`, `iterations`,
 /// `evaluations`, `stop`, `starts`, `path` and `units`.
 pub fn optimum<'py>(
     py: Python<'py>,
@@ -480,7 +480,7 @@ pub fn optimum<'py>(
     value.set_item("value", o.objective)?;
     value.set_item("unit", requests::output_unit(objective))?;
     d.set_item("objective", value)?;
-    let inputs = PyList::empty(py);
+    let optimum = PyList::empty(py);
     for ((p, x), v) in o.inputs.iter().zip(variables) {
         let i = PyDict::new(py);
         i.set_item("parameter", p.name())?;
@@ -490,9 +490,9 @@ pub fn optimum<'py>(
             (x - v.low).abs() <= 1e-9 * (v.high - v.low)
                 || (v.high - x).abs() <= 1e-9 * (v.high - v.low),
         )?;
-        inputs.append(i)?;
+        optimum.append(i)?;
     }
-    d.set_item("inputs", inputs)?;
+    d.set_item("optimum", optimum)?;
     let constraints = PyList::empty(py);
     for c in &o.constraints {
         let a = PyDict::new(py);
@@ -539,7 +539,7 @@ pub fn optimum<'py>(
     units.set_item("objective.value", requests::output_unit(objective))?;
     for v in variables {
         units.set_item(
-            format!("inputs.{}", v.parameter.name()),
+            format!("optimum.{}", v.parameter.name()),
             requests::input_unit(v.parameter),
         )?;
     }

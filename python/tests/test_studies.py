@@ -99,8 +99,7 @@ def test_a_study_gives_the_same_figures_everywhere(
     assert ok, expected
     local = getattr(ds, endpoint)(**kwargs)
     remote = getattr(client, endpoint)(**kwargs)
-    # An optimum's `inputs` are its own field (the inputs at the answer), not the request.
-    answer = {k: v for k, v in expected.items() if k not in ("meta", "units", "warnings")}
+    answer = {k: v for k, v in expected.items() if k not in ("meta", "units", "warnings", "inputs")}
     if endpoint == "optimize":
         solution = answer.pop("solution")
         for result in (local, remote):
@@ -111,7 +110,8 @@ def test_a_study_gives_the_same_figures_everywhere(
     assert_identical(remote.to_dict(), answer)
     assert local.warnings == remote.warnings == expected["warnings"]
     assert local.units == remote.units == expected["units"]
-    assert_identical(local.request, remote.request)
+    assert_identical(local.inputs, remote.inputs)
+    assert_identical(local.inputs, expected["inputs"])
     # The client's tables are the local ones.
     parts = ["starts", "path", "optimum", "constraints"] if endpoint == "optimize" else [None]
     for part in parts:
@@ -133,7 +133,7 @@ def test_the_complete_request_reproduces_the_answer(endpoint: str, kwargs: Dict[
     from double_support import _native
 
     first = getattr(ds, endpoint)(**kwargs)
-    request = first.request
+    request = first.inputs
     assert _native.canonical(endpoint, request) == request
     again = getattr(_native, endpoint)(request)
     assert_identical(again.response(), first._raw())
@@ -141,20 +141,20 @@ def test_the_complete_request_reproduces_the_answer(endpoint: str, kwargs: Dict[
 
 def test_a_sensitivity_request_is_complete_with_its_methods_defaults() -> None:
     local = ds.sensitivity(inputs=["mass"], outputs=["duration"])
-    assert local.request["method"] == "local"
-    assert local.request["derivatives"] == "exact"
-    assert local.request["inputs"] == ["mass"] and local.request["outputs"] == ["duration"]
-    assert "samples" not in local.request and "ranges" not in local.request
+    assert local.inputs["method"] == "local"
+    assert local.inputs["derivatives"] == "exact"
+    assert local.inputs["inputs"] == ["mass"] and local.inputs["outputs"] == ["duration"]
+    assert "samples" not in local.inputs and "ranges" not in local.inputs
     default = ds.sensitivity(outputs=["duration"])
-    assert default.request["inputs"] == [r["input"] for r in default.rows]
+    assert default.inputs["inputs"] == [r["input"] for r in default.rows]
     sobol = ds.sensitivity(
         method="sobol", ranges={"mass": (60, 80)}, outputs=["duration"], samples=8, resamples=10
     )
-    assert sobol.request["seed"] == 0 and sobol.request["samples"] == 8
-    assert sobol.request["ranges"] == [
+    assert sobol.inputs["seed"] == 0 and sobol.inputs["samples"] == 8
+    assert sobol.inputs["ranges"] == [
         {"parameter": "mass", "distribution": "uniform", "low": 60.0, "high": 80.0}
     ]
-    assert "inputs" not in sobol.request and "derivatives" not in sobol.request
+    assert "inputs" not in sobol.inputs and "derivatives" not in sobol.inputs
 
 
 def test_local_sensitivities_are_derivatives_in_their_units() -> None:
@@ -247,14 +247,14 @@ def test_optimize_finds_the_periodic_front_force() -> None:
     )
     assert o.outcome == "optimal" and o.infeasible is None
     periodic = ds.solve(periodic="front_force_end", samples=2).periodic["value"]
-    assert o.inputs[0]["parameter"] == "front_force_end"
-    assert abs(o.inputs[0]["value"] - periodic) < 1e-3
+    assert o.optimum[0]["parameter"] == "front_force_end"
+    assert abs(o.optimum[0]["value"] - periodic) < 1e-3
     assert o.objective["unit"] == "s" and o.objective["value"] == o.solution.duration
-    assert o.solution.inputs["params"]["front_force_end"] == o.inputs[0]["value"]
-    assert o.units == {"objective.value": "s", "inputs.front_force_end": "N"}
+    assert o.solution.inputs["params"]["front_force_end"] == o.optimum[0]["value"]
+    assert o.units == {"objective.value": "s", "optimum.front_force_end": "N"}
     assert all(c["met"] for c in o.constraints)
-    assert o.request["starts"] == 4 and o.request["xtol"] == 1e-8
-    assert o.request["constraints"] == [{"kind": "periodic", "tolerance": 1e-8}]
+    assert o.inputs["starts"] == 4 and o.inputs["xtol"] == 1e-8
+    assert o.inputs["constraints"] == [{"kind": "periodic", "tolerance": 1e-8}]
 
 
 def test_optimization_tables_have_their_shapes_and_columns() -> None:
@@ -294,7 +294,7 @@ def test_optimization_tables_have_their_shapes_and_columns() -> None:
     ]
     optimum = o.to_pandas("optimum")
     assert list(optimum.columns) == ["parameter", "value", "unit", "at_bound"]
-    assert optimum["value"].tolist() == [i["value"] for i in o.inputs]
+    assert optimum["value"].tolist() == [i["value"] for i in o.optimum]
     assert optimum["unit"].tolist() == ["m", "rad/s"]
     constraints = o.to_pandas("constraints")
     assert constraints.shape == (2, 4)  # feasible as its two parts

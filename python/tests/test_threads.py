@@ -36,8 +36,13 @@ CALLS = {
     "sensitivity": lambda: ds.sensitivity(
         method="sobol", ranges={"foot_separation": (0.7, 1.0)}, samples=4096, resamples=10
     ),
+    # Long enough (16 starts over two inputs, some milliseconds) for the main thread's 1 ms naps
+    # to see it under way: a bound optimum from two starts took under a millisecond.
     "optimize": lambda: ds.optimize(
-        "work_total_positive_per_metre", {"foot_separation": (0.7, 1.2)}, starts=2, samples=2
+        "work_total_positive_per_metre",
+        {"foot_separation": (0.7, 1.2), "theta_dot_rear_start": (-1.3, -0.9)},
+        starts=16,
+        samples=2001,
     ),
 }
 

@@ -254,8 +254,8 @@ pub struct OptimizeResponse {
     pub goal: OptimizeGoal,
     /// The objective at the answer.
     pub objective: ObjectiveValue,
-    /// The inputs at the answer.
-    pub inputs: Vec<InputValue>,
+    /// The varied inputs at the answer.
+    pub optimum: Vec<InputValue>,
     /// Every constraint at the answer.
     pub constraints: Vec<ConstraintAnswer>,
     /// COBYLA's iterations of the start that found the answer (one solve each).
@@ -270,12 +270,15 @@ pub struct OptimizeResponse {
     pub path: Path,
     /// The `/solve` answer at the optimum (its `inputs` the `/solve` request that gives it).
     pub solution: SolveResponse,
-    /// The unit of `objective.value` and of each input's value, by dotted path
-    /// (`inputs.foot_separation`).
+    /// The unit of `objective.value` and of each varied input's value, by dotted path
+    /// (`optimum.foot_separation`).
     pub units: Units,
     /// Valid fixed inputs (`params`) that are probably not what was meant; the optimum's own are
     /// in `solution.warnings`. Empty when there is none.
     pub warnings: Vec<Warning>,
+    /// The complete request answered, every default filled in: posted back, it gives the same
+    /// answer.
+    pub inputs: OptimizeRequest,
     /// Provenance.
     pub meta: Meta,
 }
@@ -284,6 +287,8 @@ pub struct OptimizeResponse {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreparedOptimize {
     hash: String,
+    /// The request, every default filled in.
+    canonical: OptimizeRequest,
     /// The fixed inputs, complete (the optimum is these with the variables set).
     base: solver::ParamsInput,
     /// The numerical settings as a request gives them, every default written out.
@@ -410,6 +415,7 @@ impl Endpoint for PreparedOptimize {
                     variables,
                     numerics,
                     samples,
+                    canonical,
                 })
             }
             _ => Err(errors.into()),
@@ -435,7 +441,7 @@ impl Endpoint for PreparedOptimize {
         units.insert("objective.value".into(), output_unit(self.objective).into());
         for v in &self.variables {
             units.insert(
-                format!("inputs.{}", v.parameter.name()),
+                format!("optimum.{}", v.parameter.name()),
                 units::of_parameter(v.parameter).into(),
             );
         }
@@ -458,7 +464,7 @@ impl Endpoint for PreparedOptimize {
                 value: o.objective,
                 unit: output_unit(self.objective).into(),
             },
-            inputs: o
+            optimum: o
                 .inputs
                 .iter()
                 .zip(&self.variables)
@@ -517,6 +523,7 @@ impl Endpoint for PreparedOptimize {
             },
             units,
             warnings: warnings::of(&self.warnings),
+            inputs: self.canonical.clone(),
             meta,
         })
     }

@@ -74,13 +74,17 @@ pub struct SobolRange {
     pub distribution: DistributionKind,
     /// Lower end (uniform: required; normal: the truncation, default the input's lower limit).
     #[schema(example = 0.7)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub low: Option<f64>,
     /// Upper end (uniform: required; normal: the truncation, default the input's upper limit).
     #[schema(example = 0.9)]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub high: Option<f64>,
     /// The mean (normal only).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub mean: Option<f64>,
     /// The standard deviation (normal only), > 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub sd: Option<f64>,
 }
 
@@ -99,18 +103,25 @@ pub struct SensitivityRequest {
     pub method: SensitivityMethod,
     /// The outputs, by name (default: `duration`, `force_rear_end`, `force_rear_min`, the work
     /// totals, `speed_end`, `speed_mismatch`, `unilateral_margin`, `friction_margin`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub outputs: Option<Vec<String>>,
     /// Local: the inputs, by name (default: every continuous input the base point gives).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub inputs: Option<Vec<String>>,
     /// Local: `exact` (default) or `differences`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub derivatives: Option<DerivativeMethod>,
     /// Sobol: the inputs and their distributions (required for `sobol`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub ranges: Option<Vec<SobolRange>>,
     // `Count::SobolSamples`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub samples: Option<usize>,
     /// Sobol: the seed of the scrambled Sobol sequence and of the bootstrap. Default 0.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub seed: Option<u32>,
     // `Count::Resamples`.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub resamples: Option<usize>,
 }
 
@@ -231,6 +242,9 @@ pub struct SensitivityResponse {
     pub units: Units,
     /// Valid inputs (`params`) that are probably not what was meant; empty when there is none.
     pub warnings: Vec<Warning>,
+    /// The complete request answered, every default filled in: posted back, it gives the same
+    /// answer.
+    pub inputs: SensitivityRequest,
     /// Provenance.
     pub meta: Meta,
 }
@@ -246,6 +260,8 @@ enum Study {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreparedSensitivity {
     hash: String,
+    /// The request, every default filled in.
+    canonical: SensitivityRequest,
     /// The warnings of `params`.
     warnings: Vec<solver_warnings::Warning>,
     study: Study,
@@ -350,6 +366,7 @@ impl Endpoint for PreparedSensitivity {
                 seed: canonical.seed.unwrap_or(0),
                 study,
                 numerics,
+                canonical,
             }),
             _ => Err(errors.into()),
         }
@@ -415,6 +432,7 @@ impl Endpoint for PreparedSensitivity {
                     sobol: None,
                     units,
                     warnings: warnings::of(&self.warnings),
+                    inputs: self.canonical.clone(),
                     meta: Meta::new(&self.hash),
                 }
             }
@@ -472,6 +490,7 @@ impl Endpoint for PreparedSensitivity {
                     }),
                     units,
                     warnings: warnings::of(&self.warnings),
+                    inputs: self.canonical.clone(),
                     meta: Meta::new(&self.hash),
                 }
             }

@@ -334,11 +334,13 @@ pub async fn sensitivity(
                 "outcome": "optimal",
                 "goal": "minimize",
                 "objective": {"output": "duration", "value": 0.11866, "unit": "s"},
-                "inputs": [{"parameter": "front_force_end", "value": 747.763, "at_bound": false}],
+                "optimum": [{"parameter": "front_force_end", "value": 747.763, "at_bound": false}],
                 "constraints": [{"name": "periodic (|V_f - V_i| <= 0.00000001)", "value": 1e-8, "margin": 0.0, "met": true}],
                 "iterations": 31, "evaluations": 55,
                 "stop": {"reason": "step_tolerance", "description": "converged: the step fell below xtol"},
-                "units": {"objective.value": "s", "inputs.front_force_end": "N"},
+                "units": {"objective.value": "s", "optimum.front_force_end": "N"},
+                "warnings": [],
+                "inputs": {"objective": "duration", "inputs": [{"parameter": "front_force_end", "low": 600.0, "high": 900.0}], "…": "…"},
                 "meta": {"version": "0.1.0", "request_hash": "…"}
             })
         ),

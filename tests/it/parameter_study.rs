@@ -178,10 +178,10 @@ async fn the_periodic_constraint_alone_finds_the_periodic_front_force() {
     .await;
     assert_eq!(status, 200, "{o}");
     assert_eq!(o["outcome"], "optimal");
-    let f = o["inputs"][0]["value"].as_f64().unwrap();
+    let f = o["optimum"][0]["value"].as_f64().unwrap();
     assert!((f - 747.763).abs() < 1e-3, "{f}");
     assert_eq!(o["constraints"][0]["met"], true);
-    assert_eq!(o["units"]["inputs.front_force_end"], "N");
+    assert_eq!(o["units"]["optimum.front_force_end"], "N");
     // The full /solve answer at the optimum, and the path for plots.
     assert_eq!(
         o["solution"]["trajectory"]["t"].as_array().unwrap().len(),
@@ -280,8 +280,8 @@ fn the_command_line_answers_as_the_endpoints_do() {
             "starts": 2, "samples": 2}"#,
     );
     assert!(ok, "{o}");
-    assert_eq!(o["inputs"][0]["at_bound"], true);
-    assert!((o["inputs"][0]["value"].as_f64().unwrap() - 0.7).abs() < 1e-9);
+    assert_eq!(o["optimum"][0]["at_bound"], true);
+    assert!((o["optimum"][0]["value"].as_f64().unwrap() - 0.7).abs() < 1e-9);
     let (ok, p) = run_binary(&["optimize"], "{}");
     assert!(!ok);
     assert_eq!(p["status"], 422);

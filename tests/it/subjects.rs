@@ -171,7 +171,7 @@ async fn warnings_lead_the_csv_as_comment_lines_and_sweep_rows_name_their_codes(
 }
 
 /// Requests of every endpoint, in every shape a field can take.
-const REQUESTS: [(&str, &str); 9] = [
+const REQUESTS: [(&str, &str); 12] = [
     ("/solve", "{}"),
     ("/solve", HEAVIER),
     (
@@ -200,6 +200,19 @@ const REQUESTS: [(&str, &str); 9] = [
             "points": [{"mass": 60}, {"mass": 90, "hip_height": 1.05, "speed_start": 1.3}, {"foot_separation": 0.5}]}"#,
     ),
     ("/phase-plane", "{}"),
+    ("/sensitivity", "{}"),
+    (
+        "/sensitivity",
+        r#"{"method": "sobol", "samples": 8, "resamples": 10, "outputs": ["duration"],
+            "ranges": [{"parameter": "mass", "low": 60, "high": 80},
+                       {"parameter": "front_force_end", "distribution": "normal", "mean": 720, "sd": 20}]}"#,
+    ),
+    (
+        "/optimize",
+        r#"{"objective": "duration", "starts": 1, "samples": 2,
+            "inputs": [{"parameter": "foot_separation", "low": 0.7, "high": 0.9}],
+            "constraints": [{"kind": "feasible"}]}"#,
+    ),
     (
         "/phase-plane",
         r#"{"params": {"mass": 85}, "forcing": "none", "field_time": 0.1, "samples": 4,
@@ -224,6 +237,9 @@ async fn the_inputs_of_every_answer_posted_back_give_the_same_bytes_in_json_and_
         assert_eq!(again.header("etag"), first.header("etag"));
         // Every default is filled in: the inputs of the inputs are the inputs.
         assert_eq!(again.json()["inputs"].to_string(), inputs);
+        if path == "/optimize" {
+            continue; // no CSV form
+        }
         let csv = post(path, "text/csv", body).await;
         assert_eq!(csv.status, StatusCode::OK, "{path}: {}", csv.text());
         assert_eq!(
