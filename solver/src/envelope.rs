@@ -40,6 +40,10 @@ pub struct Envelope {
     pull_mid: f64,
     /// What rounding in the closed forms might hide, m.
     margin: f64,
+    /// `F_iSSP L / m`, `L` and `y0²`: the pull and `w` at any `x`.
+    scale: f64,
+    foot: f64,
+    y0_sq: f64,
 }
 
 /// `cosh` and `sinh` of `a ≥ 0` from one `expm1` (accurate for small `a` too).
@@ -73,6 +77,9 @@ impl Envelope {
             pull_hi: scale * w_hi,
             pull_mid: scale * w(0.5 * (x_start + x_end)),
             margin: 1e-9 * (x_end - x_start) + 1e-12 * (x_start.abs() + x_end.abs()),
+            scale,
+            foot,
+            y0_sq: y0 * y0,
         })
     }
 
@@ -169,20 +176,56 @@ impl Envelope {
         peak.is_finite().then_some(peak)
     }
 
-    /// An estimate of the root of ε in `[lo, hi]`: the duration at which the pendulum with the
-    /// mid-way pull, `w` at `(x_i + x_f)/2`, ends exactly at `x_f`. With `β t_f = P` that end is
-    /// `g(t_f) = P/k + x_i cosh ωt_f + ((ẋ_i − P/(k t_f))/ω) sinh ωt_f − x_f`, solved by Newton's
-    /// method kept in the bracket (its derivative in closed form).
-    pub fn estimate(&self, lo: f64, hi: f64) -> Option<f64> {
-        let pull = self.pull_mid / self.k;
+    /// An estimate of the root of ε in `[lo, hi]`. First the duration at which the pendulum with
+    /// the mid-way pull, `w` at `(x_i + x_f)/2`, ends exactly at `x_f`; then the same with the
+    /// pull that pendulum's path feels on average, `w` along it weighted by how much the pull at
+    /// each instant moves the end (below): what is left is of second order in the variation of
+    /// `w` along the path.
+    ///
+    /// With `β t_f = P` the end is `g(t_f) = P/k + x_i cosh ωt_f + ((ẋ_i − P/(k t_f))/ω) sinh ωt_f
+    /// − x_f`, solved by Newton's method kept in the bracket (its derivative in closed form).
+    pub fn estimate(&self, lo: f64, hi: f64) -> Option<Estimate> {
+        let first = self.end_at(self.pull_mid, lo, hi, (lo * hi).sqrt())?;
+        let pull = self.scale * self.mean_w(self.pull_mid, first);
+        Some(match self.end_at(pull, lo, hi, first) {
+            Some(duration) if pull.is_finite() => Estimate {
+                duration,
+                pull,
+                correction: ((duration - first) / duration).abs(),
+            },
+            _ => Estimate {
+                duration: first,
+                pull: self.pull_mid,
+                correction: f64::INFINITY,
+            },
+        })
+    }
+
+    /// The slope `d x(t_f) / d t_f` of the end of the pendulum of `estimate` at `duration`: its
+    /// ratios at two durations tell how the miss's slope changes between them.
+    pub fn slope(&self, estimate: &Estimate, duration: f64) -> f64 {
+        self.end_slope(
+            estimate.pull / self.k,
+            duration,
+            cosh_sinh(self.omega * duration),
+        )
+    }
+
+    /// `d x(t_f) / d t_f` for `β t_f = k pull`, given `cosh`, `sinh` of `ω t_f`.
+    fn end_slope(&self, pull: f64, duration: f64, (c, s): (f64, f64)) -> f64 {
+        self.omega * self.x_start * s
+            + (self.v_start - pull / duration) * c
+            + pull / (duration * duration * self.omega) * s
+    }
+
+    /// The duration in `[lo, hi]` at which the pendulum with `β t_f = pull` ends at `x_f`.
+    fn end_at(&self, pull: f64, lo: f64, hi: f64, start: f64) -> Option<f64> {
+        let pull = pull / self.k;
         let g = |d: f64| {
             let (c, s) = cosh_sinh(self.omega * d);
             let tail = (self.v_start - pull / d) / self.omega;
             let value = pull + self.x_start * c + tail * s - self.x_end;
-            let slope = self.omega * self.x_start * s
-                + (self.v_start - pull / d) * c
-                + pull / (d * d * self.omega) * s;
-            (value, Some(slope))
+            (value, Some(self.end_slope(pull, d, (c, s))))
         };
         let (g_lo, g_hi) = (g(lo).0, g(hi).0);
         if !(g_lo.is_finite() && g_hi.is_finite()) || g_lo * g_hi > 0.0 {
@@ -194,10 +237,54 @@ impl Envelope {
             f_lo: g_lo,
             f_hi: g_hi,
         };
-        super::roots::safeguarded_newton(g, bracket, (lo * hi).sqrt(), 1e-9 * hi, 60)
+        super::roots::safeguarded_newton(g, bracket, start, 1e-9 * hi, 60)
             .ok()
             .map(|r| r.x)
     }
+
+    /// The mean `w` along the path of the pendulum with `β t_f = pull` over `[0, T]`: the pull
+    /// `β s w` at `s` moves `x(T)` by `−β s w sinh(ω(T − s))/ω`, so each instant counts with the
+    /// weight `s sinh(ω(T − s))` (4-point Gauss–Legendre).
+    fn mean_w(&self, pull: f64, duration: f64) -> f64 {
+        const NODES: [f64; 4] = [
+            0.069_431_844_202_973_71,
+            0.330_009_478_207_571_87,
+            0.669_990_521_792_428_1,
+            0.930_568_155_797_026_2,
+        ];
+        const WEIGHTS: [f64; 4] = [
+            0.173_927_422_568_726_79,
+            0.326_072_577_431_273_2,
+            0.326_072_577_431_273_2,
+            0.173_927_422_568_726_79,
+        ];
+        let (mut sum, mut total) = (0.0, 0.0);
+        let (c_end, s_end) = cosh_sinh(self.omega * duration);
+        for (node, weight) in NODES.iter().zip(WEIGHTS) {
+            let s = node * duration;
+            let (c, sh) = cosh_sinh(self.omega * s);
+            let path = self.motion(pull, duration, s, (c, sh));
+            let ahead = self.foot - path.x;
+            let w = 1.0 / (self.y0_sq + ahead * ahead).sqrt();
+            // sinh(ω(T − s)), by the difference formula.
+            let kernel = weight * s * (s_end * c - c_end * sh);
+            sum += kernel * w;
+            total += kernel;
+        }
+        sum / total
+    }
+}
+
+/// An estimate of a root: the duration, and the pull `β t_f` of the pendulum that gave it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// The estimated duration, s.
+    pub duration: f64,
+    /// `β t_f` of the pendulum whose end is at `x_f` then, m/s².
+    pub pull: f64,
+    /// How far the mean pull moved the mid-way pull's estimate, relative: the estimate's own
+    /// error is a small fraction of it (about 2 % for the paper's case, 10 % at `L` = 1.4 m).
+    pub correction: f64,
 }
 
 /// A pendulum's state with rounding allowances.

@@ -18,9 +18,9 @@
 //! 2. **Converge.** Each sign change is a bracket. Newton's method on the variational equations
 //!    (the sensitivity `∂x/∂t_f` integrated with the motion), safeguarded by bisection, converges
 //!    inside it: from the envelopes' closed-form estimate, loose trials first, then trials at the
-//!    requested tolerance (the first of these, after a long loose trial, by a chord step with the
-//!    loose slope and without the sensitivity). The last trial's steps are kept; its quadratures
-//!    (the work and fit integrals) are integrated on them, and it is the solution.
+//!    requested tolerance, which step with the last loose trial's slope (chord steps) and so
+//!    integrate the motion alone. The last trial's steps are kept; its quadratures (the work and
+//!    fit integrals) are integrated on them, and it is the solution.
 //!
 //! A trial that turns the hip back (`θ̇_R` changes sign) or flattens the leg (`|θ_R|` reaches
 //! `Model::hip_flat`) ends there; its miss is taken at that moment, which keeps ε continuous and of
@@ -209,11 +209,12 @@ pub struct FullTrial {
     pub duration: f64,
     /// `x_f − x` at the end of the trial (at `t_f`, or where it stopped), m: the sign of ε.
     pub miss: f64,
-    /// `d miss / d t_f`, m/s, for a trial that reached `t_f`.
+    /// `d miss / d t_f`, m/s, for a trial that reached `t_f`: integrated (the sensitivity), or
+    /// for a trial of the shooting's converging iteration the loose trial's, which it steps with.
     pub derivative: Option<f64>,
     /// How it ended.
     pub end: TrialEnd,
-    /// The state where it ended.
+    /// The state where it ended (`SX`, `SV` zero where the sensitivity was not integrated).
     pub final_state: State<FULL>,
     /// The continuous solution.
     pub solution: DenseSolution,
@@ -402,25 +403,20 @@ pub fn shoot(
 
     // The scan: durations whose sign the pendulum envelopes prove need no trial.
     let envelope = Envelope::new(model);
-    let mut scan = Vec::with_capacity(numerics.scan_points());
-    for d in scan_durations(numerics) {
-        let decided = envelope.and_then(|e| e.decide(d)).map(|sign| ScanPoint {
-            duration: d,
-            sign: Some(sign),
-            end: if sign < 0.0 {
-                TrialEnd::Crossed(d)
-            } else {
-                TrialEnd::Reached
-            },
-            bound: true,
-        });
-        scan.push(match decided {
-            Some(point) => point,
-            None => {
-                deadline.check()?;
-                scan_trial(model, numerics, d)
-            }
-        });
+    let mut scan: Vec<ScanPoint> = scan_durations(numerics)
+        .map(|duration| ScanPoint {
+            duration,
+            sign: None,
+            end: TrialEnd::Reached,
+            bound: false,
+        })
+        .collect();
+    if let Some(e) = &envelope {
+        prove(e, &mut scan);
+    }
+    for point in scan.iter_mut().filter(|s| !s.bound) {
+        deadline.check()?;
+        *point = scan_trial(model, numerics, point.duration);
     }
     let mut found = search(model, numerics, deadline, &scan, envelope.as_ref())?;
     if found.0.is_none() && scan.iter().any(|s| s.bound) {
@@ -445,6 +441,64 @@ pub fn shoot(
         iterations,
         scan,
     })
+}
+
+/// Marks the scan points whose sign the envelopes prove. A proof carries over along the scan: the
+/// upper envelope at a shorter duration pulls harder at every instant, so it stays lower, over a
+/// shorter span (ε > 0 at `d` proves it at every shorter duration); the lower envelope at a longer
+/// duration pulls less, so it is ahead and faster at every instant, and reaches `x_f` moving
+/// forward before the shorter one does (ε < 0 at `d` proves it at every longer one). So the last
+/// proven ε > 0 and the first proven ε < 0 are found by bisection, and only the durations between
+/// them are decided one by one: about half the closed forms of deciding each.
+fn prove(envelope: &Envelope, scan: &mut [ScanPoint]) {
+    let mark = |point: &mut ScanPoint, sign: f64| {
+        point.sign = Some(sign);
+        point.end = if sign < 0.0 {
+            TrialEnd::Crossed(point.duration)
+        } else {
+            TrialEnd::Reached
+        };
+        point.bound = true;
+    };
+    let n = scan.len();
+    // The durations before `first` are proven ε > 0: bisection on "proven ε > 0", whose last
+    // success is `first − 1` (a proven ε < 0 met on the way is kept).
+    let (mut first, mut high) = (0, n);
+    while first < high {
+        let mid = first + (high - first) / 2;
+        match envelope.decide(scan[mid].duration) {
+            Some(sign) if sign > 0.0 => first = mid + 1,
+            Some(sign) => {
+                mark(&mut scan[mid], sign);
+                high = mid;
+            }
+            None => high = mid,
+        }
+    }
+    for point in &mut scan[..first] {
+        mark(point, 1.0);
+    }
+    // The first duration after it proven ε < 0, bisecting on "proven ε < 0".
+    let (mut low, mut high) = (first, n);
+    while low < high {
+        let mid = low + (high - low) / 2;
+        let proven = scan[mid].bound
+            || matches!(envelope.decide(scan[mid].duration), Some(sign) if sign < 0.0);
+        if proven {
+            high = mid;
+        } else {
+            low = mid + 1;
+        }
+    }
+    for point in &mut scan[high..] {
+        mark(point, -1.0);
+    }
+    // Between them, one by one.
+    for point in &mut scan[first..high] {
+        if let Some(sign) = envelope.decide(point.duration) {
+            mark(point, sign);
+        }
+    }
 }
 
 /// The smallest root's trial (with its iterations) and every root, from the scan's brackets.
@@ -497,8 +551,9 @@ fn converge(
         return Ok(None);
     };
     // Start from the envelopes' estimate, or where the longer trial crossed x_f.
-    let start = envelope
-        .and_then(|e| e.estimate(lo.duration, hi.duration))
+    let estimate = envelope.and_then(|e| Some((e, e.estimate(lo.duration, hi.duration)?)));
+    let start = estimate
+        .map(|(_, e)| e.duration)
         .or(match hi.end {
             TrialEnd::Crossed(t) if t > lo.duration && t < hi.duration => Some(t),
             _ => None,
@@ -513,14 +568,23 @@ fn converge(
     // Loose iterations first (cheap: a lower order), then the user's tolerance from the point
     // the last loose Newton step leads to: Newton converges quadratically, so two trials at the
     // user's tolerance usually finish it.
-    let loose_accuracy = scan_accuracy(numerics);
+    let loose_accuracy = if estimate.is_some_and(|(_, e)| e.correction < 1e-4) {
+        // The estimate is within about 1e-6: the loose trial's own error, not the estimate's,
+        // is what the first fine trial inherits, and at a hundredth of it (two orders more) that
+        // trial is usually already within the tolerance.
+        Accuracy::new(
+            (numerics.rtol() * 1e2).min(1e-8).max(numerics.rtol()),
+            (numerics.atol() * 1e2).min(1e-10).max(numerics.atol()),
+        )
+    } else {
+        scan_accuracy(numerics)
+    };
     let mut last_loose = None;
     let loose = safeguarded_newton(
         |d| {
             let trial = Trial::run(model, &loose_accuracy, d, false, None);
             let out = trial.miss(model);
-            let steps = trial.result.map_or(0, |p| p.steps);
-            last_loose = Some((d, out, steps));
+            last_loose = Some((d, out));
             out
         },
         bracket,
@@ -528,19 +592,28 @@ fn converge(
         1e-3 * hi.duration,
         40,
     );
-    // The first trial at the user's tolerance may step with the loose trial's slope (a chord
-    // step: the slope's small error multiplies the already small error) and so skip the
-    // sensitivity. Worth it only where that trial is not itself the solution, which it can only
-    // be if the loose root is already within the tolerance: after a short integration (one or
-    // two steps) it often is, after a longer one, whose loose errors add up, hardly ever.
+    // The trials at the user's tolerance step with the loose trial's slope (a chord step: the
+    // slope's small error multiplies the already small error) and so skip the sensitivity. The
+    // pendulum of the estimate says how the slope bends: the step from the loose trial is
+    // corrected for it (to second order), and so is the chord's slope at the first fine trial.
     let (start, chord) = match (loose, last_loose) {
-        (Ok(r), Some((d, (miss, Some(slope)), steps))) if d == r.x && slope != 0.0 => {
-            let next = d - miss / slope;
-            let chord = (steps > 2).then_some(slope);
+        (Ok(r), Some((d, (miss, Some(slope))))) if d == r.x && slope != 0.0 => {
+            let mut step = -miss / slope;
+            let mut chord = slope;
+            if let Some((envelope, estimate)) = &estimate {
+                let ratio = envelope.slope(estimate, d + step) / envelope.slope(estimate, d);
+                // The secant of the slope over the step: miss + slope (δ + (ratio − 1) δ / 2) = 0.
+                let bent = -miss / (slope * (1.0 + 0.5 * (ratio - 1.0)));
+                if ratio.is_finite() && (ratio - 1.0).abs() < 0.5 && bent.is_finite() {
+                    step = bent;
+                    chord = slope * ratio;
+                }
+            }
+            let next = d + step;
             if next > lo.duration.min(hi.duration) && next < lo.duration.max(hi.duration) {
-                (next, chord)
+                (next, Some(chord))
             } else {
-                (d, chord)
+                (d, Some(slope))
             }
         }
         (Ok(r), _) => (r.x, None),
@@ -552,7 +625,6 @@ fn converge(
     // step is allowed a tenth of the relative tolerance.
     let xtol = (numerics.rtol() * 0.1).max(1e-15) * hi.duration;
     let fine = fine_accuracy(numerics);
-    let mut first = true;
     let root = safeguarded_newton(
         |d| {
             if deadline.expired() {
@@ -560,10 +632,7 @@ fn converge(
                 expired = true;
                 return (0.0, None);
             }
-            let chord = chord.filter(|_| std::mem::take(&mut first));
-            // A chord trial is never kept as the solution (it lacks the sensitivity), so its
-            // steps need no recording.
-            let trial = Trial::run(model, &fine, d, chord.is_none(), chord);
+            let trial = Trial::run(model, &fine, d, true, chord);
             let out = trial.miss(model);
             last = Some(trial);
             out
@@ -580,7 +649,7 @@ fn converge(
         return Ok(None);
     };
     let trial = match last {
-        Some(t) if t.duration == root.x && t.chord.is_none() => t.into_full(model),
+        Some(t) if t.duration == root.x => t.into_full(model),
         _ => full_trial(model, numerics, root.x),
     };
     Ok(matches!(trial.end, TrialEnd::Reached).then_some((trial, root.iterations)))

@@ -114,6 +114,8 @@ pub struct Segment {
     h: f64,
     /// The order `p`: each polynomial has `p + 1` coefficients.
     order: usize,
+    /// Whether the sensitivity's polynomials were expanded (else they are zero, and not stored).
+    sensitivity: bool,
     /// Coefficients of each component, lowest degree first.
     coefficients: [[f64; LEN]; MOTION],
 }
@@ -136,6 +138,9 @@ impl Segment {
 
     /// Component `i < MOTION` at `t` (meant for `t` inside the step; it extrapolates outside).
     pub fn eval_component(&self, t: f64, i: usize) -> f64 {
+        if i >= component::SX && !self.sensitivity {
+            return 0.0;
+        }
         horner(&self.coefficients[i][..=self.order], t - self.t_start)
     }
 
@@ -231,6 +236,7 @@ impl Segment {
             t_start: 0.0,
             h: 0.0,
             order: 0,
+            sensitivity: false,
             coefficients: [[0.0; LEN]; MOTION],
         }
     }
@@ -258,6 +264,7 @@ fn expand(
     out.t_start = t0;
     out.h = 0.0;
     out.order = p;
+    out.sensitivity = sensitivity;
     let [x, v, sx, sv] = &mut out.coefficients;
     let Work {
         u,
@@ -339,10 +346,6 @@ fn expand(
             sx[j + 1] = sv[j] * INVERSE[j + 1];
             sv[j + 1] = da * INVERSE[j + 1];
         }
-    }
-    if !sensitivity {
-        sx[..=p].fill(0.0);
-        sv[..=p].fill(0.0);
     }
 }
 
@@ -441,14 +444,29 @@ pub fn propagate(
         if steps >= MAX_STEPS {
             return Err(IntegrationError::TooManySteps(MAX_STEPS));
         }
-        expand(ramp, t, y, p, sensitivity, &mut work, &mut scratch);
-        let segment = &mut scratch;
+        // A recorded step is expanded where it is kept.
+        let recorded = record.as_deref_mut().map(|r| {
+            r.push(Segment::blank());
+            r.len()
+        });
+        let segment = match (recorded, record.as_deref_mut()) {
+            (Some(n), Some(r)) => &mut r[n - 1],
+            _ => &mut scratch,
+        };
+        expand(ramp, t, y, p, sensitivity, &mut work, segment);
         let h = step_size(segment, accuracy);
-        if h.is_nan() {
-            return Err(IntegrationError::NonFinite);
-        }
-        if h < 16.0 * f64::EPSILON * t_end {
-            return Err(IntegrationError::StepSizeUnderflow);
+        let failed = if h.is_nan() {
+            Some(IntegrationError::NonFinite)
+        } else if h < 16.0 * f64::EPSILON * t_end {
+            Some(IntegrationError::StepSizeUnderflow)
+        } else {
+            None
+        };
+        if let Some(e) = failed {
+            if let Some(r) = record.as_deref_mut() {
+                r.pop();
+            }
+            return Err(e);
         }
         // Land exactly on t_f rather than leave a sliver.
         let last = t + h * 1.000_000_1 >= t_end;
@@ -490,12 +508,20 @@ pub fn propagate(
 
         let state_at = |tau: f64| {
             let s = &segment.coefficients;
-            [
+            let motion = [
                 horner(&s[component::X][..=p], tau),
                 horner(&s[component::V][..=p], tau),
-                horner(&s[component::SX][..=p], tau),
-                horner(&s[component::SV][..=p], tau),
-            ]
+            ];
+            if sensitivity {
+                [
+                    motion[0],
+                    motion[1],
+                    horner(&s[component::SX][..=p], tau),
+                    horner(&s[component::SV][..=p], tau),
+                ]
+            } else {
+                [motion[0], motion[1], 0.0, 0.0]
+            }
         };
         let stop = event.map(|e| {
             let (TrialEnd::TurnedBack(te) | TrialEnd::Flattened(te) | TrialEnd::Crossed(te)) = e
@@ -509,10 +535,10 @@ pub fn propagate(
             None => state_at(h),
         };
         if !y_new.iter().all(|v| v.is_finite()) {
+            if let Some(r) = record.as_deref_mut() {
+                r.pop();
+            }
             return Err(IntegrationError::NonFinite);
-        }
-        if let Some(r) = record.as_deref_mut() {
-            r.push(segment.clone());
         }
         if let Some((end, te, state)) = stop {
             return Ok(Propagation {
