@@ -87,6 +87,27 @@ fn main() {
                 eprintln!("chunk {chunk}: best {:.3} ms", best * 1e3);
             }
         }
+        "timesweep" => {
+            let axis = [Axis {
+                parameter: Parameter::FootSeparation,
+                values: linspace(0.7, 1.4, 2000),
+            }];
+            let mut best = f64::INFINITY;
+            for _ in 0..n {
+                let t = std::time::Instant::now();
+                let points = sweep(
+                    &paper_input(),
+                    &axis,
+                    &numerics,
+                    options,
+                    Deadline::default(),
+                )
+                .expect("no deadline");
+                best = best.min(t.elapsed().as_secs_f64());
+                total += points.len() as f64;
+            }
+            eprintln!("sweep(): best {:.3} ms", best * 1e3);
+        }
         other => panic!("unknown {other}"),
     }
     println!("{total}");

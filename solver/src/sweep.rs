@@ -50,7 +50,36 @@ pub fn sweep(
     options: SolveOptions,
     deadline: Deadline,
 ) -> Result<Vec<SweepPoint>, SolveError> {
-    Points::new(base, axes, numerics, options, deadline).collect()
+    solve_all(inputs(base, axes), numerics, options, deadline)
+}
+
+/// Solves every point of `list` in one parallel pass (rayon splits the list among the threads as
+/// they free up), in order: what [`Points`] gives a chunk at a time, without waiting for each
+/// chunk's slowest point and waking the threads again for the next (with two threads and chunks
+/// of 8, a sweep of 2000 points waits 250 times). A point past the deadline stops the pass.
+fn solve_all(
+    list: Vec<(Vec<(Parameter, f64)>, ParamsInput)>,
+    numerics: &Numerics,
+    options: SolveOptions,
+    deadline: Deadline,
+) -> Result<Vec<SweepPoint>, SolveError> {
+    list.into_par_iter()
+        .map(|(values, input)| point(&input, values, numerics, options, deadline))
+        .collect()
+}
+
+/// The grid spanned by `axes` as complete inputs, each with its axis values, in grid order.
+fn inputs(base: &ParamsInput, axes: &[Axis]) -> Vec<(Vec<(Parameter, f64)>, ParamsInput)> {
+    grid(axes)
+        .into_iter()
+        .map(|values| {
+            let mut input = *base;
+            for (parameter, value) in &values {
+                parameter.set(&mut input, *value);
+            }
+            (values, input)
+        })
+        .collect()
 }
 
 /// The points of a sweep one at a time, in grid order, solved a chunk at a time in parallel: what
@@ -74,17 +103,7 @@ impl Points {
         options: SolveOptions,
         deadline: Deadline,
     ) -> Self {
-        let list = grid(axes)
-            .into_iter()
-            .map(|values| {
-                let mut input = *base;
-                for (parameter, value) in &values {
-                    parameter.set(&mut input, *value);
-                }
-                (values, input)
-            })
-            .collect();
-        Points::of_inputs(list, numerics, options, deadline)
+        Points::of_inputs(inputs(base, axes), numerics, options, deadline)
     }
 
     /// The points of a list of complete inputs, each with the parameter values it is reported
@@ -185,7 +204,7 @@ fn point(
     })
 }
 
-/// Solves each of `inputs` (in parallel, a chunk at a time, returned in order): the solution or
+/// Solves each of `inputs` (in parallel, returned in order): the solution or
 /// why there is none, and the warnings of the inputs and the solution. Only the deadline stops
 /// the list.
 pub fn solve_each(
@@ -195,14 +214,13 @@ pub fn solve_each(
     deadline: Deadline,
 ) -> Result<Vec<Solved>, SolveError> {
     let list = inputs.iter().map(|input| (Vec::new(), *input)).collect();
-    Points::of_inputs(list, numerics, options, deadline)
-        .map(|p| {
-            p.map(|p| Solved {
-                result: p.result,
-                warnings: p.warnings,
-            })
+    Ok(solve_all(list, numerics, options, deadline)?
+        .into_iter()
+        .map(|p| Solved {
+            result: p.result,
+            warnings: p.warnings,
         })
-        .collect()
+        .collect())
 }
 
 /// The values of one axis of `parameter`, given as a list or as `start`, `stop` and `steps`,
