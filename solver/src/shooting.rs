@@ -597,7 +597,8 @@ fn converge(
     // The trials at the user's tolerance step with the loose trial's slope (a chord step: the
     // slope's small error multiplies the already small error) and so skip the sensitivity. The
     // pendulum of the estimate says how the slope bends: the step from the loose trial is
-    // corrected for it (to second order), and so is the chord's slope at the first fine trial.
+    // corrected for it (to second order), and the chord's slope is bent to where that step leads,
+    // near which every fine trial lies.
     let (start, chord) = match (loose, last_loose) {
         (Ok(r), Some((d, (miss, Some(slope))))) if d == r.x && slope != 0.0 => {
             let mut step = -miss / slope;
