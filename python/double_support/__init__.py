@@ -6,7 +6,7 @@ paper's case when nothing is given)::
 
     import double_support as ds
     s = ds.solve()                       # the paper's case
-    s.duration                           # 0.11816375169720959 s
+    s.duration                           # 0.11816375169717605 s
     s.trajectory["force_rear"]           # a numpy array, N
     s.to_pandas()                        # the trajectory as a DataFrame (needs pandas)
     ds.sweep({"foot_separation": (0.7, 1.4)}, points=15).to_pandas()

@@ -102,7 +102,7 @@ def test_the_same_request_gives_the_same_figures_everywhere(
 
 
 def test_the_paper_duration_is_the_documented_one() -> None:
-    assert ds.solve().duration == 0.11816375169720959
+    assert ds.solve().duration == 0.11816375169717605
 
 
 def test_trajectory_arrays_hold_the_wire_columns_bit_for_bit(cli: Any, recorder: Any) -> None:

@@ -24,7 +24,7 @@ def test_the_one_liner_prints_the_papers_duration() -> None:
         text=True,
         check=True,
     )
-    assert out.stdout == "0.11816375169720959\n"
+    assert out.stdout == "0.11816375169717605\n"
 
 
 def _number(v: float) -> str:

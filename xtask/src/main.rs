@@ -41,9 +41,11 @@ const NODE_PACKAGES: [&str; 2] = ["nodejs", "npm"];
 
 /// The suites that run after `cargo test`, in order, each a script that exits non-zero on a
 /// failure: what each checks is said in its header.
-const SUITES: [&str; 6] = [
+const SUITES: [&str; 7] = [
     // The spec against the release binary, property-based.
     ".ci/schemathesis.sh",
+    // The example answers of README.md and docs/guide.md against the release binary's.
+    ".ci/doc-examples.sh",
     // Python and strict TypeScript clients generated from the spec, against the real binary.
     ".ci/clients/run.sh",
     // The Python package in a fresh virtual environment: pytest, the walkthrough, the client.
