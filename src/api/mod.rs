@@ -15,6 +15,7 @@ pub mod csv;
 pub mod decode;
 pub mod error;
 pub mod inputs;
+pub mod json;
 pub mod optimize;
 pub mod phase_plane;
 pub mod sensitivity;
@@ -79,6 +80,14 @@ pub trait Endpoint: Sized + Send + Sync + 'static {
         let _ = ndjson;
         let response = self.run(deadline)?;
         serde_json::to_writer(out, &response).map_err(|_| ApiError::Internal)
+    }
+    /// The whole answer as JSON, the bytes [`Endpoint::write`] writes without `ndjson`, in one
+    /// buffer (what the pipeline caches). An endpoint with a faster writer of its own (`/solve`,
+    /// `api::json`) gives it here without a copy.
+    fn json(&self, deadline: Deadline) -> Result<Vec<u8>, ApiError> {
+        let mut body = Vec::new();
+        self.write(deadline, false, &mut body)?;
+        Ok(body)
     }
 }
 

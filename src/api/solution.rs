@@ -237,6 +237,22 @@ impl Trajectory {
         ]
     }
 
+    /// Appends the trajectory as JSON: the bytes of `serde_json::to_vec(self)`, written column
+    /// by column without serde (`api::json`).
+    pub fn write_json(&self, out: &mut Vec<u8>) {
+        let columns = self.columns();
+        out.reserve(2 + columns.len() * (24 + columns[0].len() * super::json::NUMBER_MAX));
+        out.push(b'{');
+        for (i, ((name, _), column)) in units::TRAJECTORY.iter().zip(columns).enumerate() {
+            if i > 0 {
+                out.push(b',');
+            }
+            super::json::key(out, name);
+            super::json::numbers(out, column);
+        }
+        out.push(b'}');
+    }
+
     /// The columns in the order of [`units::TRAJECTORY`].
     pub fn columns(&self) -> [&[f64]; 22] {
         [

@@ -7,6 +7,7 @@ use utoipa::ToSchema;
 
 use super::decode::decode;
 use super::inputs::{self, Numerics, Params, ParamsField};
+use super::json;
 use super::limits::Count;
 use super::solution::{self, Constraints, Periodicity, Summary, Trajectory};
 use super::units::{self, Units};
@@ -231,6 +232,72 @@ impl SolveResponse {
     }
 }
 
+impl SolveResponse {
+    /// The answer as JSON: the bytes of `serde_json::to_vec(self)`, the trajectory written
+    /// column by column without serde (`api::json`), the rest by serde_json into the same buffer.
+    pub fn to_json(&self) -> Vec<u8> {
+        // Every field, so that a new one cannot be left out of the JSON unnoticed.
+        let SolveResponse {
+            duration,
+            shooting,
+            summary,
+            constraints,
+            periodicity,
+            trajectory,
+            epsilon_curve,
+            periodic,
+            units,
+            warnings,
+            inputs,
+            meta,
+        } = self;
+        let samples = trajectory.t.len();
+        let mut out = Vec::with_capacity(8192 + samples * 22 * json::NUMBER_MAX);
+        out.push(b'{');
+        json::key(&mut out, "duration");
+        json::number(&mut out, *duration);
+        out.push(b',');
+        json::key(&mut out, "shooting");
+        json::value(&mut out, shooting);
+        out.push(b',');
+        json::key(&mut out, "summary");
+        json::value(&mut out, summary);
+        out.push(b',');
+        json::key(&mut out, "constraints");
+        json::value(&mut out, constraints);
+        out.push(b',');
+        json::key(&mut out, "periodicity");
+        json::value(&mut out, periodicity);
+        out.push(b',');
+        json::key(&mut out, "trajectory");
+        trajectory.write_json(&mut out);
+        if let Some(curve) = epsilon_curve {
+            out.push(b',');
+            json::key(&mut out, "epsilon_curve");
+            json::value(&mut out, curve);
+        }
+        if let Some(periodic) = periodic {
+            out.push(b',');
+            json::key(&mut out, "periodic");
+            json::value(&mut out, periodic);
+        }
+        out.push(b',');
+        json::key(&mut out, "units");
+        json::value(&mut out, units);
+        out.push(b',');
+        json::key(&mut out, "warnings");
+        json::value(&mut out, warnings);
+        out.push(b',');
+        json::key(&mut out, "inputs");
+        json::value(&mut out, inputs);
+        out.push(b',');
+        json::key(&mut out, "meta");
+        json::value(&mut out, meta);
+        out.push(b'}');
+        out
+    }
+}
+
 /// A validated `/solve` request.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreparedSolve {
@@ -305,6 +372,21 @@ impl Endpoint for PreparedSolve {
             },
             periodic,
         })
+    }
+
+    /// The whole answer by the hand-written writer (`SolveResponse::to_json`).
+    fn json(&self, deadline: Deadline) -> Result<Vec<u8>, ApiError> {
+        Ok(self.run(deadline)?.to_json())
+    }
+
+    fn write(
+        &self,
+        deadline: Deadline,
+        _ndjson: bool,
+        out: &mut dyn std::io::Write,
+    ) -> Result<(), ApiError> {
+        out.write_all(&self.json(deadline)?)
+            .map_err(|_| ApiError::Internal)
     }
 
     fn warnings(response: &SolveResponse) -> &[Warning] {

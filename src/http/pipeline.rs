@@ -275,8 +275,8 @@ async fn streamed<E: Endpoint>(
 }
 
 /// Runs one request on a blocking thread under a solver permit, a share of the memory budget
-/// and a deadline, and serializes its answer there too (JSON through the endpoint's `write`, the
-/// same code as a streamed answer).
+/// and a deadline, and serializes its answer there too (JSON through the endpoint's `json`: the bytes
+/// its `write` streams).
 async fn compute<E: Endpoint>(
     state: AppState,
     prepared: E,
@@ -295,10 +295,7 @@ async fn compute<E: Endpoint>(
         let started = Instant::now();
         let deadline = Deadline::after(deadline);
         let result = match representation {
-            Representation::Json => {
-                let mut body = Vec::new();
-                prepared.write(deadline, false, &mut body).map(|()| body)
-            }
+            Representation::Json => prepared.json(deadline),
             Representation::Csv(csv) => prepared.run(deadline).map(|r| csv(&r).into_bytes()),
             Representation::Ndjson => unreachable!("NDJSON is streamed, not cached"),
         };

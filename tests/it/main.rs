@@ -12,6 +12,7 @@ mod figures;
 mod fuzz_corpus;
 mod golden;
 mod http;
+mod json_writer;
 mod layout;
 mod memory;
 mod parameter_study;
