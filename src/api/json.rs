@@ -12,6 +12,38 @@ use serde::Serialize;
 /// Bytes reserved per number: zmij's longest `f64` (`-2.2250738585072014e-308`, 24) and a comma.
 pub const NUMBER_MAX: usize = 25;
 
+/// The JSON written by `write` into this thread's scratch buffer (kept between calls, so its
+/// memory is in the processor's caches), copied out in one piece of its exact size. Written
+/// straight into a fresh vector instead, every few-byte store of the formatter went to memory no
+/// cache held (a cached answer keeps its body, and the next one is new memory): that cost 15 % of
+/// the service's uncached throughput (BENCHMARKS.md, "HTTP"). A re-entrant call (none is made)
+/// writes into a vector of its own.
+pub fn with_scratch(capacity: usize, write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
+        Ok(mut out) => {
+            out.clear();
+            out.reserve(capacity);
+            write(&mut out);
+            let copy = out.as_slice().to_vec();
+            if out.capacity() > SCRATCH_MAX {
+                *out = Vec::new();
+            }
+            copy
+        }
+        Err(_) => {
+            let mut out = Vec::with_capacity(capacity);
+            write(&mut out);
+            out
+        }
+    })
+}
+
+/// The largest scratch buffer a thread keeps.
+const SCRATCH_MAX: usize = 1 << 20;
+
 /// Appends one number as serde_json writes an `f64`.
 #[inline]
 pub fn number(out: &mut Vec<u8>, x: f64) {
@@ -152,6 +184,23 @@ mod tests {
         let mut out = Vec::new();
         numbers(&mut out, &[]);
         assert_eq!(out, b"[]");
+    }
+
+    #[test]
+    fn the_scratch_buffer_gives_exact_fresh_vectors() {
+        let first = with_scratch(4, |out| numbers(out, &[1.0, 2.5]));
+        let nested = with_scratch(0, |out| {
+            out.extend_from_slice(b"outer:");
+            let inner = with_scratch(0, |inner| number(inner, -0.0));
+            out.extend_from_slice(&inner);
+        });
+        let big = with_scratch(0, |out| out.resize(SCRATCH_MAX + 1, b' '));
+        let after = with_scratch(0, |out| number(out, 0.1));
+        assert_eq!(first, b"[1.0,2.5]");
+        assert_eq!(first.capacity(), first.len());
+        assert_eq!(nested, b"outer:-0.0");
+        assert_eq!(big.len(), SCRATCH_MAX + 1);
+        assert_eq!(after, b"0.1");
     }
 
     #[test]

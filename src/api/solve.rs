@@ -252,49 +252,49 @@ impl SolveResponse {
             meta,
         } = self;
         let samples = trajectory.t.len();
-        let mut out = Vec::with_capacity(8192 + samples * 22 * json::NUMBER_MAX);
-        out.push(b'{');
-        json::key(&mut out, "duration");
-        json::number(&mut out, *duration);
-        out.push(b',');
-        json::key(&mut out, "shooting");
-        json::value(&mut out, shooting);
-        out.push(b',');
-        json::key(&mut out, "summary");
-        json::value(&mut out, summary);
-        out.push(b',');
-        json::key(&mut out, "constraints");
-        json::value(&mut out, constraints);
-        out.push(b',');
-        json::key(&mut out, "periodicity");
-        json::value(&mut out, periodicity);
-        out.push(b',');
-        json::key(&mut out, "trajectory");
-        trajectory.write_json(&mut out);
-        if let Some(curve) = epsilon_curve {
+        json::with_scratch(8192 + samples * 22 * json::NUMBER_MAX, |out| {
+            out.push(b'{');
+            json::key(out, "duration");
+            json::number(out, *duration);
             out.push(b',');
-            json::key(&mut out, "epsilon_curve");
-            json::value(&mut out, curve);
-        }
-        if let Some(periodic) = periodic {
+            json::key(out, "shooting");
+            json::value(out, shooting);
             out.push(b',');
-            json::key(&mut out, "periodic");
-            json::value(&mut out, periodic);
-        }
-        out.push(b',');
-        json::key(&mut out, "units");
-        json::value(&mut out, units);
-        out.push(b',');
-        json::key(&mut out, "warnings");
-        json::value(&mut out, warnings);
-        out.push(b',');
-        json::key(&mut out, "inputs");
-        json::value(&mut out, inputs);
-        out.push(b',');
-        json::key(&mut out, "meta");
-        json::value(&mut out, meta);
-        out.push(b'}');
-        out
+            json::key(out, "summary");
+            json::value(out, summary);
+            out.push(b',');
+            json::key(out, "constraints");
+            json::value(out, constraints);
+            out.push(b',');
+            json::key(out, "periodicity");
+            json::value(out, periodicity);
+            out.push(b',');
+            json::key(out, "trajectory");
+            trajectory.write_json(out);
+            if let Some(curve) = epsilon_curve {
+                out.push(b',');
+                json::key(out, "epsilon_curve");
+                json::value(out, curve);
+            }
+            if let Some(periodic) = periodic {
+                out.push(b',');
+                json::key(out, "periodic");
+                json::value(out, periodic);
+            }
+            out.push(b',');
+            json::key(out, "units");
+            json::value(out, units);
+            out.push(b',');
+            json::key(out, "warnings");
+            json::value(out, warnings);
+            out.push(b',');
+            json::key(out, "inputs");
+            json::value(out, inputs);
+            out.push(b',');
+            json::key(out, "meta");
+            json::value(out, meta);
+            out.push(b'}');
+        })
     }
 }
 
