@@ -4,14 +4,17 @@
 # each the command of BENCHMARKS.md:
 #   wrk -t1 -c8 -d10s --latency -s benches/http/solve_distinct.lua http://127.0.0.1:8080/solve
 # Usage: [PORT=8080] bash benches/http/distinct.sh [ROUNDS] (default 1; the rows alternate cache
-# on / off; PORT when 8080 is taken).
+# on / off; PORT when 8080 is taken; BIN=path/to/double-support to measure another build, e.g.
+# one of the commit before this branch, without building).
 # Prints the load average before each run, wrk's summary and the service's CPU seconds.
 set -euo pipefail
 rounds=${1:-1}
 port=${PORT:-8080}
 cd "$(dirname "$0")/../.."
-cargo build --locked --release --bin double-support >&2
-bin=${CARGO_TARGET_DIR:-target}/release/double-support
+if [ -z "${BIN:-}" ]; then
+    cargo build --locked --release --bin double-support >&2
+fi
+bin=${BIN:-${CARGO_TARGET_DIR:-target}/release/double-support}
 run() {
     local label=$1
     shift
