@@ -4,7 +4,8 @@
 //!
 //! `cargo run --release --example serialize_loop -- WRITER N`, WRITER one of `writer` (the
 //! service's, `SolveResponse::to_json`), `serde_json` (`serde_json::to_vec`), `zmij` (the
-//! trajectory's numbers through the formatter alone) or `none`.
+//! trajectory's numbers through the formatter alone), `request` (a distinct body prepared, solved,
+//! converted and written: the pipeline's work on a blocking thread) or `none`.
 
 use std::hint::black_box;
 
@@ -34,6 +35,14 @@ fn main() {
                     .iter()
                     .map(|&x| buffer.format_finite(x).len())
                     .sum()
+            }
+            "request" => {
+                let body = format!(
+                    r#"{{"params":{{"foot_separation":{}}}}}"#,
+                    0.8 + total as f64 * 1e-12
+                );
+                let prepared = PreparedSolve::prepare(body.as_bytes()).expect("valid");
+                prepared.json(Deadline::default()).expect("a DSP").len()
             }
             "none" => 0,
             other => panic!("unknown writer {other}"),

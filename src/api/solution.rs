@@ -204,39 +204,6 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    fn push(&mut self, i: &Sample) {
-        for (column, value) in self.columns_mut().into_iter().zip(i.values()) {
-            column.push(value);
-        }
-    }
-
-    fn columns_mut(&mut self) -> [&mut Vec<f64>; 22] {
-        [
-            &mut self.t,
-            &mut self.theta_rear,
-            &mut self.theta_dot_rear,
-            &mut self.theta_ddot_rear,
-            &mut self.theta_front,
-            &mut self.theta_dot_front,
-            &mut self.theta_ddot_front,
-            &mut self.length_rear,
-            &mut self.length_front,
-            &mut self.length_rate_rear,
-            &mut self.length_rate_front,
-            &mut self.force_rear,
-            &mut self.force_front,
-            &mut self.hip_x,
-            &mut self.hip_velocity,
-            &mut self.speed,
-            &mut self.power_rear,
-            &mut self.power_front,
-            &mut self.normal_rear,
-            &mut self.tangential_rear,
-            &mut self.normal_front,
-            &mut self.tangential_front,
-        ]
-    }
-
     /// Appends the trajectory as JSON: the bytes of `serde_json::to_vec(self)`, written column
     /// by column without serde (`api::json`).
     pub fn write_json(&self, out: &mut Vec<u8>) {
@@ -283,15 +250,34 @@ impl Trajectory {
 }
 
 impl From<&[Sample]> for Trajectory {
+    /// Column by column, each collected at its exact length (a sample's field per element: 2
+    /// instructions a value, where pushing each sample's 22 values into 22 vectors took 20).
     fn from(samples: &[Sample]) -> Self {
-        let mut t = Trajectory::default();
-        for column in t.columns_mut() {
-            column.reserve_exact(samples.len());
+        let column = |field: fn(&Sample) -> f64| samples.iter().map(field).collect::<Vec<f64>>();
+        Trajectory {
+            t: column(|s| s.t),
+            theta_rear: column(|s| s.theta_rear),
+            theta_dot_rear: column(|s| s.theta_dot_rear),
+            theta_ddot_rear: column(|s| s.theta_ddot_rear),
+            theta_front: column(|s| s.theta_front),
+            theta_dot_front: column(|s| s.theta_dot_front),
+            theta_ddot_front: column(|s| s.theta_ddot_front),
+            length_rear: column(|s| s.length_rear),
+            length_front: column(|s| s.length_front),
+            length_rate_rear: column(|s| s.length_rate_rear),
+            length_rate_front: column(|s| s.length_rate_front),
+            force_rear: column(|s| s.force_rear),
+            force_front: column(|s| s.force_front),
+            hip_x: column(|s| s.hip_x),
+            hip_velocity: column(|s| s.hip_velocity),
+            speed: column(|s| s.speed),
+            power_rear: column(|s| s.power_rear),
+            power_front: column(|s| s.power_front),
+            normal_rear: column(|s| s.normal_rear),
+            tangential_rear: column(|s| s.tangential_rear),
+            normal_front: column(|s| s.normal_front),
+            tangential_front: column(|s| s.tangential_front),
         }
-        for i in samples {
-            t.push(i);
-        }
-        t
     }
 }
 
