@@ -15,33 +15,32 @@ pub const NUMBER_MAX: usize = 25;
 /// The JSON written by `write` into this thread's scratch buffer (kept between calls, so its
 /// memory is in the processor's caches), copied out in one piece of its exact size. Written
 /// straight into a fresh vector instead, every few-byte store of the formatter went to memory no
-/// cache held (a cached answer keeps its body, and the next one is new memory): that cost 15 % of
-/// the service's uncached throughput (BENCHMARKS.md, "HTTP"). A re-entrant call (none is made)
-/// writes into a vector of its own.
+/// cache held (a cached answer keeps its body, and the next one is new memory): that cost 12 % of
+/// the service's CPU per uncached answer, 154 against 135 µs (BENCHMARKS.md, "HTTP"). An answer expected larger than
+/// [`SCRATCH_MAX`] (`capacity`), whose copy would double its memory, is written into a vector
+/// of its own.
 pub fn with_scratch(capacity: usize, write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
     thread_local! {
-        static SCRATCH: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
+        static SCRATCH: std::cell::Cell<Vec<u8>> = const { std::cell::Cell::new(Vec::new()) };
     }
-    SCRATCH.with(|scratch| match scratch.try_borrow_mut() {
-        Ok(mut out) => {
-            out.clear();
-            out.reserve(capacity);
-            write(&mut out);
-            let copy = out.as_slice().to_vec();
-            if out.capacity() > SCRATCH_MAX {
-                *out = Vec::new();
-            }
-            copy
-        }
-        Err(_) => {
-            let mut out = Vec::with_capacity(capacity);
-            write(&mut out);
-            out
-        }
-    })
+    if capacity > SCRATCH_MAX {
+        let mut out = Vec::with_capacity(capacity);
+        write(&mut out);
+        return out;
+    }
+    // Taken out while in use: a nested call would find an empty one.
+    let mut out = SCRATCH.take();
+    out.clear();
+    out.reserve(capacity);
+    write(&mut out);
+    let copy = out.as_slice().to_vec();
+    if out.capacity() <= SCRATCH_MAX {
+        SCRATCH.set(out);
+    }
+    copy
 }
 
-/// The largest scratch buffer a thread keeps.
+/// The largest scratch buffer a thread keeps, and the largest answer written through it.
 const SCRATCH_MAX: usize = 1 << 20;
 
 /// Appends one number as serde_json writes an `f64`.
@@ -195,6 +194,8 @@ mod tests {
             out.extend_from_slice(&inner);
         });
         let big = with_scratch(0, |out| out.resize(SCRATCH_MAX + 1, b' '));
+        let large = with_scratch(SCRATCH_MAX + 1, |out| number(out, 2.0));
+        assert_eq!(large, b"2.0");
         let after = with_scratch(0, |out| number(out, 0.1));
         assert_eq!(first, b"[1.0,2.5]");
         assert_eq!(first.capacity(), first.len());
