@@ -193,9 +193,7 @@ impl SolveResponse {
                 .map(|p| p.end.into())
                 .collect(),
         });
-        let mut units = Units::new();
-        solution::units_of_solution(&mut units, "", true);
-        units::add(&mut units, "", &units::SHOOTING);
+        let mut units = UNITS.clone();
         if epsilon_curve.is_some() {
             units::add(&mut units, "", &units::EPSILON_CURVE);
         }
@@ -297,6 +295,15 @@ impl SolveResponse {
         })
     }
 }
+
+/// The units of every answer's solution, trajectory and shooting, built once: cloning them instead
+/// of building them saves 55 k of the 1.3 M instructions of an uncached answer (BENCHMARKS.md).
+static UNITS: std::sync::LazyLock<Units> = std::sync::LazyLock::new(|| {
+    let mut units = Units::new();
+    solution::units_of_solution(&mut units, "", true);
+    units::add(&mut units, "", &units::SHOOTING);
+    units
+});
 
 /// A validated `/solve` request.
 #[derive(Debug, Clone, PartialEq)]
