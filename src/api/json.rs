@@ -1,5 +1,5 @@
 //! Hand-written JSON for the answers' bulk: the trajectory's columns (4,422 numbers of the 86 kB
-//! answer of `/solve {}`), written from the columns straight into one pre-sized `Vec<u8>`, the
+//! answer of `/solve {}`), written from the columns straight into one pre-sized buffer, the
 //! numbers by `zmij`, the formatter serde_json itself calls, so the bytes are serde_json's
 //! exactly: a finite `f64` in zmij's shortest round-trip form (`0.1`, `1e-7`, `-0.0`, `720.4126`,
 //! `1.0` for an integral value), a NaN or an infinity as `null`. The rest of an answer (a few
@@ -16,9 +16,9 @@ pub const NUMBER_MAX: usize = 25;
 /// memory is in the processor's caches), copied out in one piece of its exact size. Written
 /// straight into a fresh vector instead, every few-byte store of the formatter went to memory no
 /// cache held (a cached answer keeps its body, and the next one is new memory): that cost 12 % of
-/// the service's CPU per uncached answer, 154 against 135 µs (BENCHMARKS.md, "HTTP"). An answer expected larger than
-/// [`SCRATCH_MAX`] (`capacity`), whose copy would double its memory, is written into a vector
-/// of its own.
+/// the service's CPU per uncached answer, 154 against 135 µs (BENCHMARKS.md, "HTTP"). An answer
+/// expected (`capacity`) larger than [`SCRATCH_MAX`], whose copy would double its memory, is
+/// written into a vector of its own.
 pub fn with_scratch(capacity: usize, write: impl FnOnce(&mut Vec<u8>)) -> Vec<u8> {
     thread_local! {
         static SCRATCH: std::cell::Cell<Vec<u8>> = const { std::cell::Cell::new(Vec::new()) };
@@ -63,8 +63,8 @@ const IN_PLACE_BYTES: usize = 24;
 
 /// Appends a finite `x` in zmij's form. zmij writes it in place, in the vector's spare capacity,
 /// rather than in a buffer of its own that is then copied: the copy of a few bytes just stored
-/// (a load across several stores, which the processor cannot forward) cost 14 % of the writer
-/// (BENCHMARKS.md).
+/// (a load across several stores, which the processor cannot forward) cost 8 % of the writer's
+/// time (BENCHMARKS.md).
 #[inline]
 fn finite(out: &mut Vec<u8>, x: f64) {
     if IN_PLACE {

@@ -81,6 +81,7 @@ pub trait Endpoint: Sized + Send + Sync + 'static {
         let response = self.run(deadline)?;
         serde_json::to_writer(out, &response).map_err(|_| ApiError::Internal)
     }
+
     /// The whole answer as JSON, the bytes [`Endpoint::write`] writes without `ndjson`, in one
     /// buffer (what the pipeline caches). An endpoint with a faster writer of its own (`/solve`,
     /// `api::json`) gives it here without a copy.

@@ -250,8 +250,8 @@ impl Trajectory {
 }
 
 impl From<&[Sample]> for Trajectory {
-    /// Column by column, each collected at its exact length (a sample's field per element: 2
-    /// instructions a value, where pushing each sample's 22 values into 22 vectors took 20).
+    /// Column by column, each collected at its exact length (about 3 instructions a value, where
+    /// pushing each sample's 22 values into 22 vectors took 20).
     fn from(samples: &[Sample]) -> Self {
         let column = |field: fn(&Sample) -> f64| samples.iter().map(field).collect::<Vec<f64>>();
         Trajectory {
