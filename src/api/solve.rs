@@ -7,6 +7,7 @@ use utoipa::ToSchema;
 
 use super::decode::decode;
 use super::inputs::{self, Numerics, Params, ParamsField};
+use super::json;
 use super::limits::Count;
 use super::solution::{self, Constraints, Periodicity, Summary, Trajectory};
 use super::units::{self, Units};
@@ -192,9 +193,7 @@ impl SolveResponse {
                 .map(|p| p.end.into())
                 .collect(),
         });
-        let mut units = Units::new();
-        solution::units_of_solution(&mut units, "", true);
-        units::add(&mut units, "", &units::SHOOTING);
+        let mut units = UNITS.clone();
         if epsilon_curve.is_some() {
             units::add(&mut units, "", &units::EPSILON_CURVE);
         }
@@ -230,6 +229,81 @@ impl SolveResponse {
         }
     }
 }
+
+impl SolveResponse {
+    /// The answer as JSON: the bytes of `serde_json::to_vec(self)`, the trajectory written
+    /// column by column without serde (`api::json`), the rest by serde_json into the same buffer.
+    pub fn to_json(&self) -> Vec<u8> {
+        // Every field, so that a new one cannot be left out of the JSON unnoticed.
+        let SolveResponse {
+            duration,
+            shooting,
+            summary,
+            constraints,
+            periodicity,
+            trajectory,
+            epsilon_curve,
+            periodic,
+            units,
+            warnings,
+            inputs,
+            meta,
+        } = self;
+        let samples = trajectory.t.len();
+        json::with_scratch(8192 + samples * 22 * json::NUMBER_MAX, |out| {
+            out.push(b'{');
+            json::key(out, "duration");
+            json::number(out, *duration);
+            out.push(b',');
+            json::key(out, "shooting");
+            json::value(out, shooting);
+            out.push(b',');
+            json::key(out, "summary");
+            json::value(out, summary);
+            out.push(b',');
+            json::key(out, "constraints");
+            json::value(out, constraints);
+            out.push(b',');
+            json::key(out, "periodicity");
+            json::value(out, periodicity);
+            out.push(b',');
+            json::key(out, "trajectory");
+            trajectory.write_json(out);
+            if let Some(curve) = epsilon_curve {
+                out.push(b',');
+                json::key(out, "epsilon_curve");
+                json::value(out, curve);
+            }
+            if let Some(periodic) = periodic {
+                out.push(b',');
+                json::key(out, "periodic");
+                json::value(out, periodic);
+            }
+            out.push(b',');
+            json::key(out, "units");
+            json::value(out, units);
+            out.push(b',');
+            json::key(out, "warnings");
+            json::value(out, warnings);
+            out.push(b',');
+            json::key(out, "inputs");
+            json::value(out, inputs);
+            out.push(b',');
+            json::key(out, "meta");
+            json::value(out, meta);
+            out.push(b'}');
+        })
+    }
+}
+
+/// The units of every answer's solution, trajectory and shooting, built once: cloning them instead
+/// of building them saves 55 k of the 1.3 M instructions of an uncached answer (BENCHMARKS.md).
+static UNITS: std::sync::LazyLock<Units> = std::sync::LazyLock::new(|| {
+    let mut units = Units::new();
+    solution::units_of_solution(&mut units, "", true);
+    units::add(&mut units, "", &units::SHOOTING);
+    units
+});
 
 /// A validated `/solve` request.
 #[derive(Debug, Clone, PartialEq)]
@@ -306,6 +380,21 @@ impl Endpoint for PreparedSolve {
             },
             periodic,
         })
+    }
+
+    /// The whole answer by the hand-written writer (`SolveResponse::to_json`).
+    fn json(&self, deadline: Deadline) -> Result<Vec<u8>, ApiError> {
+        Ok(self.run(deadline)?.to_json())
+    }
+
+    fn write(
+        &self,
+        deadline: Deadline,
+        _ndjson: bool,
+        out: &mut dyn std::io::Write,
+    ) -> Result<(), ApiError> {
+        out.write_all(&self.json(deadline)?)
+            .map_err(|_| ApiError::Internal)
     }
 
     fn warnings(response: &SolveResponse) -> &[Warning] {
