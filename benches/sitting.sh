@@ -33,7 +33,7 @@ peers
 
 step "criterion: solver, studies"
 cargo bench --locked --bench solver
-cargo bench --locked --bench studies -- 'sweep/'
+cargo bench --locked --bench studies
 for bench in benches/*.rs; do
     name="$(basename "$bench" .rs)"
     case "$name" in solver | studies | parameter_study) continue ;; esac
