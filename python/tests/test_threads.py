@@ -32,18 +32,22 @@ def test_sweeps_and_solves_share_threads_safely() -> None:
 
 
 CALLS = {
-    "sweep": lambda: ds.sweep({"foot_separation": (0.7, 1.4)}, points=400),
+    # Each call runs for tens of milliseconds, so that the main thread's 1 ms naps see it under
+    # way even on a busy machine (a 400-point sweep, 1 ms, was sometimes over between two naps).
+    "sweep": lambda: [ds.sweep({"foot_separation": (0.7, 1.4)}, points=2000) for _ in range(5)],
     "sensitivity": lambda: ds.sensitivity(
         method="sobol", ranges={"foot_separation": (0.7, 1.0)}, samples=4096, resamples=10
     ),
-    # Long enough (16 starts over two inputs, some milliseconds) for the main thread's 1 ms naps
-    # to see it under way: a bound optimum from two starts took under a millisecond.
-    "optimize": lambda: ds.optimize(
-        "work_total_positive_per_metre",
-        {"foot_separation": (0.7, 1.2), "theta_dot_rear_start": (-1.3, -0.9)},
-        starts=16,
-        samples=2001,
-    ),
+    # Ten optimisations of 2–3 ms each.
+    "optimize": lambda: [
+        ds.optimize(
+            "work_total_positive_per_metre",
+            {"foot_separation": (0.7, 1.2), "theta_dot_rear_start": (-1.3, -0.9)},
+            starts=16,
+            samples=2001,
+        )
+        for _ in range(10)
+    ],
 }
 
 
