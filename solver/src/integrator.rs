@@ -103,6 +103,24 @@ impl<const N: usize> Dense<N> {
         y = (y + f[0]) * s;
         y + self.y_old
     }
+
+    /// The first `M` components of [`Dense::eval`] at `t`, by the same arithmetic, for a reader
+    /// of a large system's leading components only.
+    pub fn eval_head<const M: usize>(&self, t: f64) -> [f64; M] {
+        let s = (t - self.t_old) / self.h;
+        let s1 = 1.0 - s;
+        let f = &self.coefficients;
+        std::array::from_fn(|i| {
+            let mut y = f[6][i] * s;
+            y = (y + f[5][i]) * s1;
+            y = (y + f[4][i]) * s;
+            y = (y + f[3][i]) * s1;
+            y = (y + f[2][i]) * s;
+            y = (y + f[1][i]) * s1;
+            y = (y + f[0][i]) * s;
+            y + self.y_old[i]
+        })
+    }
 }
 
 /// One accepted step, as the observer sees it.
@@ -543,6 +561,28 @@ mod tests {
         )
         .unwrap();
         assert!(worst < 1e-10, "worst interpolation error {worst}");
+    }
+
+    #[test]
+    fn the_head_of_the_dense_output_is_its_leading_components_bit_for_bit() {
+        integrate(
+            &Oscillator,
+            0.0,
+            State::<2>::new(1.0, 0.0),
+            6.0,
+            tight(),
+            |step| {
+                let dense = step.dense().clone();
+                for k in 0..=10 {
+                    let t = step.t_old + (step.t_new - step.t_old) * k as f64 / 10.0;
+                    let (y, [x]) = (dense.eval(t), dense.eval_head::<1>(t));
+                    assert_eq!(x.to_bits(), y[0].to_bits(), "at {t}");
+                    assert_eq!(dense.eval_head::<2>(t), [y[0], y[1]]);
+                }
+                Control::Continue
+            },
+        )
+        .unwrap();
     }
 
     /// The 7th-order interpolant: inside one step of size h its error scales as h^8.

@@ -38,6 +38,8 @@
 //! the step `h = |x| (10 rtol)^{1/5}` balancing the truncation error against the solve's own
 //! accuracy. [`Method::Differences`] asks for this everywhere (a cross-check).
 
+use std::cell::OnceCell;
+
 use crate::integrator::{Dense, State, System, Tolerances, integrate};
 use crate::model::Model;
 use crate::params::{Deadline, FrontForceEnd, Numerics, Parameter, Params, ParamsInput};
@@ -624,7 +626,15 @@ struct Variational {
     end: State<N>,
     /// `dt_f/dq`.
     tau: [f64; q::COUNT],
+    /// [`Variational::probe_times`], once.
+    times: Vec<f64>,
+    /// The rear leg's, the front leg's and the combined limbs' [`Variational::work`], each
+    /// computed once however many outputs read it.
+    works: [OnceCell<WorkParts>; 3],
 }
+
+/// The positive, negative and net parts of one power's work, differentiated.
+type WorkParts = [[f64; q::COUNT]; 3];
 
 /// Probes per step, for minima and zeros (as `solution.rs`).
 const PROBES: usize = 4;
@@ -672,12 +682,15 @@ impl Variational {
             let sq = sensitive_index(i).map_or(0.0, |k| end[s(k)]);
             *t = (target[i] - sq) / slope;
         }
+        let times = probe_times(&segments, duration);
         Ok(Variational {
             params: *params,
             duration,
             segments,
             end,
             tau,
+            times,
+            works: Default::default(),
         })
     }
 
@@ -694,6 +707,16 @@ impl Variational {
             .partition_point(|s| s.t_end() < t)
             .min(self.segments.len() - 1);
         self.segments[i].eval(t)
+    }
+
+    /// `(x, ẋ)` at `t`: [`Variational::eval`]'s first two components alone.
+    fn eval_xv(&self, t: f64) -> (f64, f64) {
+        let i = self
+            .segments
+            .partition_point(|s| s.t_end() < t)
+            .min(self.segments.len() - 1);
+        let [x, v] = self.segments[i].eval_head::<2>(t);
+        (x, v)
     }
 
     /// The total derivative `D x(t) = s_q(t) + s_{t_f}(t) dt_f/dq` at a fixed time.
@@ -721,22 +744,8 @@ impl Variational {
     }
 
     /// Probe times: every step's ends and interior sub-points.
-    fn probe_times(&self) -> Vec<f64> {
-        let mut times = vec![0.0];
-        for seg in &self.segments {
-            let (a, b) = (seg.t_start(), seg.t_end());
-            for k in 1..=PROBES {
-                times.push(if k == PROBES {
-                    b
-                } else {
-                    a + (b - a) * k as f64 / PROBES as f64
-                });
-            }
-        }
-        if let Some(last) = times.last_mut() {
-            *last = self.duration;
-        }
-        times
+    fn probe_times(&self) -> &[f64] {
+        &self.times
     }
 
     /// The minimum of a signal over the DSP and its derivative (envelope theorem), checked
@@ -747,7 +756,7 @@ impl Variational {
         reported: f64,
     ) -> Option<[f64; q::COUNT]> {
         let system = self.system();
-        let value = |t: f64| signal(&system, t, self.eval(t)[X]).value;
+        let value = |t: f64| signal(&system, t, self.eval_xv(t).0).value;
         let times = self.probe_times();
         let values: Vec<f64> = times.iter().map(|t| value(*t)).collect();
         let (k, _) = values
@@ -776,11 +785,14 @@ impl Variational {
     /// The positive, negative and net parts of one power's work, differentiated.
     fn work(
         &self,
-        power: impl Fn(&Extended<'_>, f64, &State<N>) -> f64,
+        power: impl Fn(&Extended<'_>, f64, f64, f64) -> f64,
         quadrature: impl Fn(&State<N>) -> [f64; K],
-    ) -> [[f64; q::COUNT]; 3] {
+    ) -> WorkParts {
         let system = self.system();
-        let p_at = |t: f64| power(&system, t, &self.eval(t));
+        let p_at = |t: f64| {
+            let (x, v) = self.eval_xv(t);
+            power(&system, t, x, v)
+        };
         let times = self.probe_times();
         let mut cuts = vec![0.0];
         let mut previous = (times[0], p_at(times[0]));
@@ -815,7 +827,7 @@ impl Variational {
             let after = total(&y_b);
             // At t_f the end point moves: P(t_f) dt_f/dq.
             let p_end = if is_last {
-                power(&system, self.duration, &self.end)
+                power(&system, self.duration, self.end[X], self.end[V])
             } else {
                 0.0
             };
@@ -870,22 +882,28 @@ impl Variational {
             d
         };
         let rear_work = || {
-            self.work(
-                |sys, t, y| sys.power_rear(t, y[X], y[V]).0,
-                |y| std::array::from_fn(|k| y[j_rear(k)]),
-            )
+            *self.works[0].get_or_init(|| {
+                self.work(
+                    |sys, t, x, v| sys.power_rear(t, x, v).0,
+                    |y| std::array::from_fn(|k| y[j_rear(k)]),
+                )
+            })
         };
         let front_work = || {
-            self.work(
-                |sys, t, y| sys.power_front(t, y[X], y[V]).0,
-                |y| std::array::from_fn(|k| y[j_front(k)]),
-            )
+            *self.works[1].get_or_init(|| {
+                self.work(
+                    |sys, t, x, v| sys.power_front(t, x, v).0,
+                    |y| std::array::from_fn(|k| y[j_front(k)]),
+                )
+            })
         };
         let combined_work = || {
-            self.work(
-                |sys, t, y| sys.power_rear(t, y[X], y[V]).0 + sys.power_front(t, y[X], y[V]).0,
-                |y| std::array::from_fn(|k| y[j_rear(k)] + y[j_front(k)]),
-            )
+            *self.works[2].get_or_init(|| {
+                self.work(
+                    |sys, t, x, v| sys.power_rear(t, x, v).0 + sys.power_front(t, x, v).0,
+                    |y| std::array::from_fn(|k| y[j_rear(k)] + y[j_front(k)]),
+                )
+            })
         };
         let add = |a: [f64; q::COUNT], b: [f64; q::COUNT]| std::array::from_fn(|i| a[i] + b[i]);
         let per_metre = |dw: [f64; q::COUNT], work: f64| -> [f64; q::COUNT] {
@@ -968,7 +986,7 @@ impl Variational {
             candidates.push((Leg::Rear, z.abs(), d));
         } else {
             // The rear leg unloads at t_c, where n(t_c, x(t_c)) = 0: the ratio |x(t_c)| / y0.
-            let n_at = |t: f64| system.normal_rear(t, self.eval(t)[X]).value;
+            let n_at = |t: f64| system.normal_rear(t, self.eval_xv(t).0).value;
             let times = self.probe_times();
             let k = times.iter().position(|t| n_at(*t) <= 0.0)?;
             if k == 0 {
@@ -1024,6 +1042,26 @@ impl Variational {
             error: [0.0; q::COUNT],
         })
     }
+}
+
+/// Probe times: every step's ends and interior sub-points.
+fn probe_times(segments: &[Dense<N>], duration: f64) -> Vec<f64> {
+    let mut times = Vec::with_capacity(1 + PROBES * segments.len());
+    times.push(0.0);
+    for seg in segments {
+        let (a, b) = (seg.t_start(), seg.t_end());
+        for k in 1..=PROBES {
+            times.push(if k == PROBES {
+                b
+            } else {
+                a + (b - a) * k as f64 / PROBES as f64
+            });
+        }
+    }
+    if let Some(last) = times.last_mut() {
+        *last = duration;
+    }
+    times
 }
 
 /// Golden-section minimisation of `h` on `[a, b]`; returns the minimiser.
