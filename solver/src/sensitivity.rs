@@ -363,13 +363,13 @@ impl Gradient {
     /// The derivative along `chain` (mean of the branches) and its error (the tolerance
     /// estimate plus half the branches' spread).
     fn along(&self, chain: &[f64; q::COUNT]) -> (f64, f64) {
-        let values: Vec<f64> = self
+        let (lo, hi) = self
             .branches
             .iter()
-            .map(|g| g.iter().zip(chain).map(|(a, b)| a * b).sum())
-            .collect();
-        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |acc, g| {
+                let v: f64 = g.iter().zip(chain).map(|(a, b)| a * b).sum();
+                (acc.0.min(v), acc.1.max(v))
+            });
         let tolerance: f64 = self.error.iter().zip(chain).map(|(e, c)| e * c.abs()).sum();
         let rounding = 8.0 * f64::EPSILON * lo.abs().max(hi.abs());
         (0.5 * (lo + hi), tolerance + 0.5 * (hi - lo) + rounding)
