@@ -7,13 +7,13 @@
 //! The ranges, limits, defaults and messages are the solver crate's tables (`Params::parse`,
 //! `Numerics::parse`, `Parameter`, `limits::{Count, Total}`), which the service reads too; the
 //! checks of a sweep's axis, a portrait and the studies are the solver crate's functions that the
-//! service calls (`sweep::axis`, `requests::{portrait, sensitivity, optimize}`); what is repeated
-//! here is the rest of `/solve`'s and `/sweep`'s checks and their order.
+//! service calls (`sweep::axis`, `requests::{solve, portrait, sensitivity, optimize}`); what is
+//! repeated here is the rest of `/sweep`'s checks (`vary` or `points`, each listed point) and
+//! their order.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use double_support_solver::limits::Count;
 use double_support_solver::optimize::{Constraint, Goal, Problem, Relation};
 use double_support_solver::params::{Force, FrontForceEnd, NumericsInput, Parameter, ParamsInput};
 use double_support_solver::periodic::PeriodicParameter;
@@ -423,20 +423,14 @@ pub fn prepare_solve(body: &Bound<'_, PyAny>) -> Result<Solve, Refused> {
     let input = given.resolve();
     let mut errors = ValidationErrors::default();
     let inputs = validate_inputs(&input, &numerics_input, "params", &mut errors);
-    let samples = Count::SolveSamples.or_default(samples);
-    Count::SolveSamples.check(&mut errors, "samples", samples);
-    let epsilon_curve = Count::EpsilonCurve.or_default(epsilon_curve);
-    Count::EpsilonCurve.check(&mut errors, "epsilon_curve", epsilon_curve);
-    let periodic = match solve_for {
-        None => None,
-        Some(name) => match PeriodicParameter::parse(&name) {
-            Ok(parameter) => Some(parameter),
-            Err(message) => {
-                errors.push("periodic.solve_for", message);
-                None
-            }
+    let (options, periodic) = requests::solve(
+        &requests::Solve {
+            samples,
+            epsilon_curve,
+            solve_for: solve_for.as_deref(),
         },
-    };
+        &mut errors,
+    );
     let (params, numerics) = match inputs {
         Some(pair) if errors.0.is_empty() => pair,
         _ => return Err(errors),
@@ -446,10 +440,7 @@ pub fn prepare_solve(body: &Bound<'_, PyAny>) -> Result<Solve, Refused> {
         numerics_input,
         params,
         numerics,
-        options: SolveOptions {
-            samples,
-            epsilon_curve,
-        },
+        options,
         periodic,
     })
 }

@@ -1,19 +1,21 @@
-//! The checks of the study requests, `/sensitivity` and `/optimize`, once their bodies are
-//! decoded: defaults, the fields that belong to another method or constraint kind, names of
+//! The checks of a `/solve` request's own fields (samples, ε curve, periodic) and of the study
+//! requests, `/sensitivity` and `/optimize`, once their bodies are decoded: defaults, the fields that belong to another method or constraint kind, names of
 //! inputs and outputs, counts against `limits`, and the studies' own `parse`, every problem named
 //! by its request field; and those of a `/sweep` request's grid, list length and samples, and of
 //! a `/phase-plane` request's portrait. The service
-//! (`src/api/{sensitivity,optimize,sweep,phase_plane}.rs`) and the Python package
+//! (`src/api/{solve,sensitivity,optimize,sweep,phase_plane}.rs`) and the Python package
 //! (`python/src/request.rs`) each decode a body their own way (JSON bytes, Python objects) into
 //! the plain views here and call these functions, so that both refuse a request with the same
 //! `[{field, message}]` in the same order. The inputs and numerics (`Params::parse`,
 //! `Numerics::parse`) are checked before, by the caller, into the same `errors`.
 
+use crate::SolveOptions;
 use crate::limits::{
     Count, FALL_ANGLE, HORIZON, PortraitSetting, THETA_DOT_GRID, THETA_GRID, Total,
 };
 use crate::optimize::{Constraint, Goal, Problem, Relation, Variable};
 use crate::params::{Bound, Parameter, ParamsInput, ValidationErrors};
+use crate::periodic::PeriodicParameter;
 use crate::phase_plane::Grid;
 use crate::sensitivity::{LocalStudy, Method};
 use crate::sobol::{Distribution, SobolInput, SobolStudy};
@@ -26,6 +28,46 @@ pub const PERIODIC_TOLERANCE: f64 = 1e-6;
 pub const XTOL: f64 = 1e-8;
 /// The Sobol seed when left out.
 pub const SEED: u32 = 0;
+
+/// A `/solve` request's own fields as given (`None`: left out).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Solve<'a> {
+    /// `samples`.
+    pub samples: Option<usize>,
+    /// `epsilon_curve`.
+    pub epsilon_curve: Option<usize>,
+    /// `periodic.solve_for`, when `periodic` is given.
+    pub solve_for: Option<&'a str>,
+}
+
+/// Checks a `/solve` request's own fields into `errors`: the counts against their limits (the
+/// defaults where left out) and the periodic DSP's parameter. What is refused is still returned
+/// at its default or as `None`, so that every problem of the request is named at once.
+pub fn solve(
+    given: &Solve<'_>,
+    errors: &mut ValidationErrors,
+) -> (SolveOptions, Option<PeriodicParameter>) {
+    let samples = Count::SolveSamples.or_default(given.samples);
+    Count::SolveSamples.check(errors, "samples", samples);
+    let epsilon_curve = Count::EpsilonCurve.or_default(given.epsilon_curve);
+    Count::EpsilonCurve.check(errors, "epsilon_curve", epsilon_curve);
+    let periodic = given
+        .solve_for
+        .and_then(|name| match PeriodicParameter::parse(name) {
+            Ok(parameter) => Some(parameter),
+            Err(message) => {
+                errors.push("periodic.solve_for", message);
+                None
+            }
+        });
+    (
+        SolveOptions {
+            samples,
+            epsilon_curve,
+        },
+        periodic,
+    )
+}
 
 /// An output's unit as the answers write it (`1` for a dimensionless number).
 pub fn output_unit(o: Output) -> &'static str {
@@ -788,6 +830,37 @@ pub fn portrait(given: &Portrait, errors: &mut ValidationErrors) -> CheckedPortr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_solve_request_names_each_refused_field_and_keeps_the_defaults() {
+        let mut errors = ValidationErrors::default();
+        let (options, periodic) = solve(&Solve::default(), &mut errors);
+        assert!(errors.0.is_empty());
+        assert_eq!(
+            (options.samples, options.epsilon_curve, periodic),
+            (201, 0, None)
+        );
+        let (options, periodic) = solve(
+            &Solve {
+                samples: Some(1),
+                epsilon_curve: Some(100_000),
+                solve_for: Some("friction_coefficient"),
+            },
+            &mut errors,
+        );
+        let fields: Vec<_> = errors.0.iter().map(|e| e.field.as_str()).collect();
+        assert_eq!(fields, ["samples", "epsilon_curve", "periodic.solve_for"]);
+        assert_eq!((options.samples, periodic), (1, None));
+        let mut errors = ValidationErrors::default();
+        let (_, periodic) = solve(
+            &Solve {
+                solve_for: Some("front_force_end"),
+                ..Solve::default()
+            },
+            &mut errors,
+        );
+        assert!(errors.0.is_empty() && periodic.is_some());
+    }
     use crate::params::paper_input;
 
     fn fields(errors: &ValidationErrors) -> Vec<(&str, &str)> {

@@ -15,6 +15,7 @@ use super::warnings::{self, Warning};
 use super::{ApiError, BYTES_PER_POINT, BYTES_PER_SAMPLE, Cost, Endpoint, Meta, hash_of};
 use double_support_solver::params::Parameter;
 use double_support_solver::periodic::{PeriodicParameter, solve_periodic};
+use double_support_solver::requests;
 use double_support_solver::warnings as solver_warnings;
 use double_support_solver::{
     self as solver, Deadline, Solution, SolveOptions, TrialEnd, ValidationErrors,
@@ -350,20 +351,14 @@ impl Endpoint for PreparedSolve {
             ParamsField::Params,
             &mut errors,
         );
-        let samples = Count::SolveSamples.or_default(request.samples);
-        Count::SolveSamples.check(&mut errors, "samples", samples);
-        let epsilon_curve = Count::EpsilonCurve.or_default(request.epsilon_curve);
-        Count::EpsilonCurve.check(&mut errors, "epsilon_curve", epsilon_curve);
-        let periodic = match &request.periodic {
-            None => None,
-            Some(p) => match PeriodicParameter::parse(&p.solve_for) {
-                Ok(parameter) => Some(parameter),
-                Err(message) => {
-                    errors.push("periodic.solve_for", message);
-                    None
-                }
+        let (options, periodic) = requests::solve(
+            &requests::Solve {
+                samples: request.samples,
+                epsilon_curve: request.epsilon_curve,
+                solve_for: request.periodic.as_ref().map(|p| p.solve_for.as_str()),
             },
-        };
+            &mut errors,
+        );
         let (params, numerics) = match inputs {
             Some(pair) if errors.0.is_empty() => pair,
             _ => return Err(errors.into()),
@@ -374,10 +369,7 @@ impl Endpoint for PreparedSolve {
             hash,
             params,
             numerics,
-            options: SolveOptions {
-                samples,
-                epsilon_curve,
-            },
+            options,
             periodic,
         })
     }
