@@ -30,7 +30,6 @@ use serde::Serialize;
 
 use super::ApiError;
 use super::phase_plane::{CSV_COLUMNS as PORTRAIT_COLUMNS, PhasePlaneResponse, PortraitTrajectory};
-use super::solution::Trajectory;
 use super::solve::SolveResponse;
 use super::sweep::{POINT_COLUMNS, PointStatus, SweepPoint, SweepResponse, value_names};
 use super::units::{self, Units};
@@ -122,59 +121,6 @@ fn numbers(values: Vec<f64>) -> ArrayRef {
     Arc::new(Float64Array::new(ScalarBuffer::from(values), None))
 }
 
-/// A trajectory's columns in the order of [`units::TRAJECTORY`] (as `Trajectory::columns`),
-/// moved out.
-fn into_columns(trajectory: Trajectory) -> [Vec<f64>; 22] {
-    let Trajectory {
-        t,
-        theta_rear,
-        theta_dot_rear,
-        theta_ddot_rear,
-        theta_front,
-        theta_dot_front,
-        theta_ddot_front,
-        length_rear,
-        length_front,
-        length_rate_rear,
-        length_rate_front,
-        force_rear,
-        force_front,
-        hip_x,
-        hip_velocity,
-        speed,
-        power_rear,
-        power_front,
-        normal_rear,
-        tangential_rear,
-        normal_front,
-        tangential_front,
-    } = trajectory;
-    [
-        t,
-        theta_rear,
-        theta_dot_rear,
-        theta_ddot_rear,
-        theta_front,
-        theta_dot_front,
-        theta_ddot_front,
-        length_rear,
-        length_front,
-        length_rate_rear,
-        length_rate_front,
-        force_rear,
-        force_front,
-        hip_x,
-        hip_velocity,
-        speed,
-        power_rear,
-        power_front,
-        normal_rear,
-        tangential_rear,
-        normal_front,
-        tangential_front,
-    ]
-}
-
 /// The trajectory's fields, each with its unit (`units::TRAJECTORY`), not nullable: a `/solve`
 /// answer's table, made once.
 static TRAJECTORY_FIELDS: LazyLock<Vec<FieldRef>> = LazyLock::new(|| {
@@ -185,7 +131,7 @@ static TRAJECTORY_FIELDS: LazyLock<Vec<FieldRef>> = LazyLock::new(|| {
 });
 
 /// The Arrow form of a `/solve` answer: its trajectory, one row per sample, the columns of
-/// `Trajectory` (and of the CSV); the rest of the answer in the schema's metadata.
+/// `solution::Trajectory` (and of the CSV); the rest of the answer in the schema's metadata.
 pub fn solve(response: SolveResponse) -> Result<Vec<u8>, ApiError> {
     let mut metadata = Metadata::new();
     metadata
@@ -206,7 +152,9 @@ pub fn solve(response: SolveResponse) -> Result<Vec<u8>, ApiError> {
         &response.inputs,
         &response.meta,
     )?;
-    let columns = into_columns(response.trajectory)
+    let columns = response
+        .trajectory
+        .into_columns()
         .into_iter()
         .map(numbers)
         .collect();

@@ -247,6 +247,58 @@ impl Trajectory {
             &self.tangential_front,
         ]
     }
+
+    /// The columns in the same order, moved out (for Arrow buffers, without a copy).
+    pub fn into_columns(self) -> [Vec<f64>; 22] {
+        let Trajectory {
+            t,
+            theta_rear,
+            theta_dot_rear,
+            theta_ddot_rear,
+            theta_front,
+            theta_dot_front,
+            theta_ddot_front,
+            length_rear,
+            length_front,
+            length_rate_rear,
+            length_rate_front,
+            force_rear,
+            force_front,
+            hip_x,
+            hip_velocity,
+            speed,
+            power_rear,
+            power_front,
+            normal_rear,
+            tangential_rear,
+            normal_front,
+            tangential_front,
+        } = self;
+        [
+            t,
+            theta_rear,
+            theta_dot_rear,
+            theta_ddot_rear,
+            theta_front,
+            theta_dot_front,
+            theta_ddot_front,
+            length_rear,
+            length_front,
+            length_rate_rear,
+            length_rate_front,
+            force_rear,
+            force_front,
+            hip_x,
+            hip_velocity,
+            speed,
+            power_rear,
+            power_front,
+            normal_rear,
+            tangential_rear,
+            normal_front,
+            tangential_front,
+        ]
+    }
 }
 
 impl From<&[Sample]> for Trajectory {
