@@ -122,6 +122,13 @@ pub fn value(out: &mut Vec<u8>, value: &impl Serialize) {
     serde_json::to_writer(&mut *out, value).expect("answers serialize");
 }
 
+/// Appends `,"name":` and `value` by serde_json: a member after the first.
+pub fn field(out: &mut Vec<u8>, name: &'static str, value: &impl Serialize) {
+    out.push(b',');
+    key(out, name);
+    self::value(out, value);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

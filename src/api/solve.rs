@@ -255,43 +255,23 @@ impl SolveResponse {
             out.push(b'{');
             json::key(out, "duration");
             json::number(out, *duration);
-            out.push(b',');
-            json::key(out, "shooting");
-            json::value(out, shooting);
-            out.push(b',');
-            json::key(out, "summary");
-            json::value(out, summary);
-            out.push(b',');
-            json::key(out, "constraints");
-            json::value(out, constraints);
-            out.push(b',');
-            json::key(out, "periodicity");
-            json::value(out, periodicity);
+            json::field(out, "shooting", shooting);
+            json::field(out, "summary", summary);
+            json::field(out, "constraints", constraints);
+            json::field(out, "periodicity", periodicity);
             out.push(b',');
             json::key(out, "trajectory");
             trajectory.write_json(out);
             if let Some(curve) = epsilon_curve {
-                out.push(b',');
-                json::key(out, "epsilon_curve");
-                json::value(out, curve);
+                json::field(out, "epsilon_curve", curve);
             }
             if let Some(periodic) = periodic {
-                out.push(b',');
-                json::key(out, "periodic");
-                json::value(out, periodic);
+                json::field(out, "periodic", periodic);
             }
-            out.push(b',');
-            json::key(out, "units");
-            json::value(out, units);
-            out.push(b',');
-            json::key(out, "warnings");
-            json::value(out, warnings);
-            out.push(b',');
-            json::key(out, "inputs");
-            json::value(out, inputs);
-            out.push(b',');
-            json::key(out, "meta");
-            json::value(out, meta);
+            json::field(out, "units", units);
+            json::field(out, "warnings", warnings);
+            json::field(out, "inputs", inputs);
+            json::field(out, "meta", meta);
             out.push(b'}');
         })
     }
