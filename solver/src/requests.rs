@@ -69,6 +69,26 @@ pub fn solve(
     )
 }
 
+/// Each name parsed, in order; each refused one recorded under `field(k)`, its index.
+fn parse_each<'n, T>(
+    names: impl IntoIterator<Item = &'n str>,
+    parse: fn(&str) -> Result<T, String>,
+    field: impl Fn(usize) -> String,
+    errors: &mut ValidationErrors,
+) -> Vec<T> {
+    names
+        .into_iter()
+        .enumerate()
+        .filter_map(|(k, name)| match parse(name) {
+            Ok(value) => Some(value),
+            Err(message) => {
+                errors.push(field(k), message);
+                None
+            }
+        })
+        .collect()
+}
+
 /// An output's unit as the answers write it (`1` for a dimensionless number).
 pub fn output_unit(o: Output) -> &'static str {
     match o.unit() {
@@ -111,17 +131,12 @@ pub fn outputs(
     let Some(names) = names else {
         return Output::DEFAULT.to_vec();
     };
-    let outputs = names
-        .iter()
-        .enumerate()
-        .filter_map(|(k, n)| match Output::parse(n) {
-            Ok(o) => Some(o),
-            Err(m) => {
-                errors.push(format!("{field}[{k}]"), m);
-                None
-            }
-        })
-        .collect();
+    let outputs = parse_each(
+        names.iter().map(String::as_str),
+        Output::parse,
+        |k| format!("{field}[{k}]"),
+        errors,
+    );
     if names.is_empty() {
         errors.push(field, "must name at least one output (or be left out)");
     }
@@ -225,17 +240,12 @@ pub fn sensitivity(
             }
         }
         let names = given.inputs.unwrap_or_default();
-        let parameters: Vec<Parameter> = names
-            .iter()
-            .enumerate()
-            .filter_map(|(k, n)| match Parameter::parse(n) {
-                Ok(p) => Some(p),
-                Err(m) => {
-                    errors.push(format!("inputs[{k}]"), m);
-                    None
-                }
-            })
-            .collect();
+        let parameters = parse_each(
+            names.iter().map(String::as_str),
+            Parameter::parse,
+            |k| format!("inputs[{k}]"),
+            errors,
+        );
         if given.inputs.is_some_and(<[String]>::is_empty) {
             errors.push("inputs", "must name at least one input (or be left out)");
         }
