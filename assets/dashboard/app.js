@@ -1471,9 +1471,31 @@ async function runOptimize() {
   const unit = UNITS[input.parameter] ? ` ${UNITS[input.parameter]}` : "";
   $("optimize-note").textContent = o.outcome === "optimal"
     ? `Optimum: ${input.parameter} = ${fmt(input.value, 6)}${unit}${input.at_bound ? " (at a bound)" : ""}, ` +
-      `${o.objective.output} = ${fmt(o.objective.value, 6)} ${displayUnit(o.objective.unit)}; ${o.evaluations} solves, ${o.stop.description}.`
+      `${o.objective.output} = ${fmt(o.objective.value, 6)} ${displayUnit(o.objective.unit)}; ${o.evaluations} solves, ${o.stop.description}. ` +
+      placeText(o.diagnosis)
     : `Infeasible: ${o.infeasible.constraint} cannot be met (best margin ${fmt(o.infeasible.margin, 4)}); the closest point is ${input.parameter} = ${fmt(input.value, 6)}${unit}.`;
+  $("optimize-note").dataset.place = o.diagnosis.place;
+  showWarnings($("optimize-warnings"), o.warnings);
   document.body.dataset.optimizations = String(Number(document.body.dataset.optimizations || 0) + 1);
+}
+
+/// What the answer's `diagnosis` says of where the optimum lies, in words: an interior minimum,
+/// or the edge of a constraint, a bound or a flat objective (the service's warnings say more).
+function placeText(d) {
+  const active = d.active_constraints.map((a) => a.name).join(", ");
+  const spread = d.starts.agree ? "" : ` The starts disagree (${d.starts.feasible} of ${d.starts.total} feasible).`;
+  switch (d.place) {
+    case "interior":
+      return `An interior optimum: the objective turns at it.${spread}`;
+    case "constraint_edge":
+      return `Not an interior optimum: it sits on the edge of ${active || "a constraint"} (margin 0); past the edge the objective would still improve.${spread}`;
+    case "bound":
+      return `Not an interior optimum: it sits on a bound of the range searched; past it the objective would still improve.${spread}`;
+    case "flat":
+      return `The objective is flat over the range (it varies by ${fmt(d.objective_range, 3)}): any point is as good.${spread}`;
+    default:
+      return spread;
+  }
 }
 
 function loadOptimum() {

@@ -3,8 +3,8 @@
 //! twice, as its JSON request and as a CSV upload (with no query settings).
 #![no_main]
 
-use double_support::api::fit::FitSettings;
-use double_support::api::{
+use double_support_wire::fit::FitSettings;
+use double_support_wire::{
     Endpoint, PreparedFit, PreparedGait, PreparedOptimize, PreparedPhasePlane, PreparedSensitivity,
     PreparedSolve, PreparedSweep,
 };

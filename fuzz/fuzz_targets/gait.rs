@@ -14,8 +14,8 @@ use std::time::Duration;
 
 use arbitrary::Arbitrary;
 use common::{Knob, assert_finite, assert_refusal, numerics_fields, object, params_fields};
-use double_support::api::limits::{Count, Total};
-use double_support::api::{Endpoint, PreparedGait};
+use double_support_wire::limits::{Count, Total};
+use double_support_wire::{Endpoint, PreparedGait};
 use double_support_solver::Deadline;
 use double_support_solver::gait::TargetKind;
 use double_support_solver::params::{Parameter, Setting};

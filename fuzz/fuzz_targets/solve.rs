@@ -8,8 +8,8 @@
 use std::time::Duration;
 
 use arbitrary::Arbitrary;
-use double_support::api::limits::PortraitSetting;
-use double_support::api::{Endpoint, PreparedPhasePlane, PreparedSolve, PreparedSweep};
+use double_support_wire::limits::PortraitSetting;
+use double_support_wire::{Endpoint, PreparedPhasePlane, PreparedSolve, PreparedSweep};
 use double_support_solver::Deadline;
 use double_support_solver::params::{Bound, Parameter, Range, Setting};
 use libfuzzer_sys::fuzz_target;

@@ -165,7 +165,7 @@ pub enum Total {
     Trajectories,
     /// Solves of one Sobol study, `N (d + 2)`.
     SobolEvaluations,
-    /// Periodic gaits of one `/gait` sweep (its `vary.values`).
+    /// Periodic gaits of one gait sweep (one per value varied).
     GaitSweepPoints,
 }
 
@@ -201,7 +201,7 @@ impl Total {
             }
             Total::Trajectories => "trajectories of a portrait (`theta.steps × theta_dot.steps`)",
             Total::SobolEvaluations => "solves of a Sobol study (`samples × (ranges + 2)`)",
-            Total::GaitSweepPoints => "periodic gaits of a `/gait` sweep (`vary.values`)",
+            Total::GaitSweepPoints => "periodic gaits of a gait sweep (one per value varied)",
         }
     }
 }

@@ -547,6 +547,31 @@ fn the_dashboard_plots_the_papers_case_follows_its_inputs_and_asks_no_other_host
             .starts_with("Optimum: foot_separation = 0.7 m (at a bound)"),
         "{optimum}"
     );
+    // The answer's diagnosis in words, and its warnings listed: this optimum is the range's
+    // low bound, not an interior minimum.
+    assert!(
+        optimum
+            .as_str()
+            .unwrap()
+            .contains("Not an interior optimum: it sits on a bound of the range searched"),
+        "{optimum}"
+    );
+    assert_eq!(
+        page.eval("document.getElementById('optimize-note').dataset.place"),
+        json!("bound")
+    );
+    let warned = page.eval(
+        "[document.getElementById('optimize-warnings').hidden, \
+          [...document.querySelectorAll('#optimize-warnings li')].map((li) => li.dataset.code)]",
+    );
+    assert_eq!(warned[0], json!(false), "{warned}");
+    assert!(
+        warned[1]
+            .as_array()
+            .unwrap()
+            .contains(&json!("optimum_on_bound")),
+        "{warned}"
+    );
     let path = page.eval("document.querySelectorAll('#plot-optimize path.series').length");
     assert!(path.as_u64().unwrap() >= 1, "the optimiser's path: {path}");
     let solves = page.solves();

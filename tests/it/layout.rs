@@ -133,3 +133,79 @@ fn the_map_and_the_python_glue_stay_within_their_sizes() {
         "python/src is {lines} lines: the PyO3 glue stays below 800 (the contract is the wire crate's)"
     );
 }
+
+/// The string literals of a source file, doc comments left out (`#[doc = "…"]` attributes).
+fn string_literals(text: &str) -> Vec<String> {
+    use proc_macro2::{TokenStream, TokenTree};
+    use std::str::FromStr;
+    fn walk(stream: TokenStream, out: &mut Vec<String>) {
+        let tokens: Vec<TokenTree> = stream.into_iter().collect();
+        for (i, token) in tokens.iter().enumerate() {
+            match token {
+                TokenTree::Group(group) => {
+                    let inner: Vec<TokenTree> = group.stream().into_iter().collect();
+                    let is_doc =
+                        matches!(inner.first(), Some(TokenTree::Ident(word)) if *word == "doc");
+                    if !is_doc {
+                        walk(group.stream(), out);
+                    }
+                }
+                TokenTree::Literal(literal) => {
+                    let text = literal.to_string();
+                    if text.ends_with('"')
+                        && !(i > 0
+                            && matches!(&tokens[i - 1], TokenTree::Punct(p) if p.as_char() == '#'))
+                    {
+                        out.push(text);
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(
+        TokenStream::from_str(text).expect("the source lexes"),
+        &mut out,
+    );
+    out
+}
+
+#[test]
+fn the_solver_writes_no_wire_paths() {
+    // Issue 20: the solver speaks of its quantities by their names (`duration_max`); where they
+    // sit in a request (`numerics.duration_max`, `params.mass`) is the wire crate's to say.
+    let roots = [
+        "params.",
+        "numerics.",
+        "subject.",
+        "vary.",
+        "inputs[",
+        "trace.",
+        "targets.",
+    ];
+    let mut found = Vec::new();
+    let mut files = vec![Path::new(env!("CARGO_MANIFEST_DIR")).join("solver/src")];
+    let mut scanned = 0;
+    while let Some(path) = files.pop() {
+        if path.is_dir() {
+            for entry in std::fs::read_dir(&path).expect("a directory") {
+                files.push(entry.expect("an entry").path());
+            }
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            scanned += 1;
+            let text = std::fs::read_to_string(&path).expect("a source");
+            for literal in string_literals(&text) {
+                if let Some(root) = roots.iter().find(|r| literal.contains(*r)) {
+                    found.push(format!("{}: {root} in {literal}", path.display()));
+                }
+            }
+        }
+    }
+    assert!(scanned > 30, "only {scanned} solver sources found");
+    assert!(
+        found.is_empty(),
+        "wire paths in the solver:\n{}",
+        found.join("\n")
+    );
+}

@@ -6,7 +6,7 @@
 pub mod finite;
 
 use arbitrary::Arbitrary;
-use double_support::api::error::ApiError;
+use double_support_wire::error::ApiError;
 use double_support_solver::params::{Bound, Parameter, Range, Setting};
 use serde_json::{Map, Value, json};
 

@@ -666,14 +666,14 @@ fn why_no_root(model: &Model, numerics: &Numerics, scan: &[ScanPoint]) -> String
             ),
             None => format!(
                 "no DSP: even the longest trial, duration_max = {hi} s, ends before the rear leg \
-                 reaches theta_rear_end = {target} rad; raise numerics.duration_max"
+                 reaches theta_rear_end = {target} rad; raise the numerics' duration_max"
             ),
         };
     }
     if signs.iter().all(|s| *s < 0.0) {
         return format!(
             "no DSP: the rear leg passes theta_rear_end = {target} rad sooner than the shortest \
-             trial, duration_min = {lo} s; lower numerics.duration_min"
+             trial, duration_min = {lo} s; lower the numerics' duration_min"
         );
     }
     format!(
@@ -779,7 +779,7 @@ mod tests {
         .expect("valid settings");
         let err = shoot(&paper(), &n, Deadline::default()).unwrap_err();
         assert!(
-            err.to_string().contains("lower numerics.duration_min"),
+            err.to_string().contains("lower the numerics' duration_min"),
             "{err}"
         );
     }
@@ -793,7 +793,7 @@ mod tests {
         .expect("valid settings");
         let err = shoot(&paper(), &n, Deadline::default()).unwrap_err();
         assert!(
-            err.to_string().contains("raise numerics.duration_max"),
+            err.to_string().contains("raise the numerics' duration_max"),
             "{err}"
         );
     }

@@ -242,7 +242,7 @@ fn the_hip_must_move_forward_at_the_geometric_limit_and_an_ulp_either_side() {
                     assert!(model.hip_end <= model.hip_start, "{m}");
                     assert!(m.contains("is not above"), "{m}");
                 } else {
-                    assert!(m.contains("lower numerics.duration_min"), "{m}");
+                    assert!(m.contains("lower the numerics' duration_min"), "{m}");
                 }
             }
             Err(e) => panic!("{separation}: {e:?}"),
