@@ -358,6 +358,8 @@ fn test(extra: &[String]) -> Result<(), String> {
 }
 
 fn test_installed(extra: &[String]) -> Result<(), String> {
+    let started = std::time::Instant::now();
+    let elapsed = || started.elapsed().as_secs();
     let root = workspace_root();
     let venv_bin = schemathesis_venv(&root)?;
 
@@ -374,12 +376,12 @@ fn test_installed(extra: &[String]) -> Result<(), String> {
         path.push(rest);
     }
     for suite in SUITES {
-        eprintln!("== cargo xtask test: {suite}");
+        eprintln!("== cargo xtask test [{} s]: {suite}", elapsed());
         run(&root, "bash", &[suite.to_string()], Some(&path))?;
     }
-    eprintln!("== cargo xtask test: cargo xtask container");
+    eprintln!("== cargo xtask test [{} s]: cargo xtask container", elapsed());
     container::container(&root)?;
-    eprintln!("== cargo xtask test: every test passed");
+    eprintln!("== cargo xtask test [{} s]: every test passed", elapsed());
     Ok(())
 }
 
