@@ -57,10 +57,16 @@ CMD ["serve"]
 # workers (`docker build --target dask-worker -t double-support-dask .`; docs/distributed.md):
 # the wheel built beside the binary, installed on the same slim Debian with its Python 3.11 and
 # the Dask stack pinned by python/requirements-dask.txt ---
+# pip verifies PyPI with the build image's CA bundle, the system's (cargo's too), not its own
+# certifi copy: the same authorities in a stock image, and a network whose proxy has its own
+# authority (where the build image was given it) works as well.
 FROM build AS dask-wheel
+ENV PIP_CERT=/etc/ssl/certs/ca-certificates.crt
 RUN apt-get update && apt-get install -y --no-install-recommends python3-venv \
  && python3 -m venv /venv && /venv/bin/pip wheel --no-deps --wheel-dir /wheels ./python
 FROM debian:bookworm-slim AS dask-worker
+COPY --from=build /etc/ssl/certs/ca-certificates.crt /etc/ssl/certs/ca-certificates.crt
+ENV PIP_CERT=/etc/ssl/certs/ca-certificates.crt
 RUN apt-get update && apt-get install -y --no-install-recommends python3 python3-venv \
  && rm -rf /var/lib/apt/lists/* \
  && python3 -m venv /opt/dask \

@@ -379,7 +379,10 @@ fn test_installed(extra: &[String]) -> Result<(), String> {
         eprintln!("== cargo xtask test [{} s]: {suite}", elapsed());
         run(&root, "bash", &[suite.to_string()], Some(&path))?;
     }
-    eprintln!("== cargo xtask test [{} s]: cargo xtask container", elapsed());
+    eprintln!(
+        "== cargo xtask test [{} s]: cargo xtask container",
+        elapsed()
+    );
     container::container(&root)?;
     eprintln!("== cargo xtask test [{} s]: every test passed", elapsed());
     Ok(())
