@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # A rolling restart behind a real load balancer, on loopback: HAProxy (deploy/haproxy/haproxy.cfg)
-# in front of three replicas of the release binary, under a steady mixed load. The restart must
+# in front of three replicas of the optimised binary (`suites` profile), under a steady mixed load. The restart must
 # lose no request; a SIGKILL afterwards may lose at most the requests in flight (figure printed).
 # See deploy/test/rolling_restart.py for the phases. Installs HAProxy (Debian's package) if it is
-# missing, builds the release binary with the Dockerfile's command, and takes about 15 s.
+# missing, builds that binary (shared with the other suites), and takes about 15 s.
 #
 #   bash deploy/test/rolling-restart.sh                  # what CI runs
 #   bash deploy/test/rolling-restart.sh --rounds 8       # more restarts in a row
@@ -19,9 +19,9 @@ if ! command -v haproxy >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends haproxy
 fi
 
-# The same build command as the Dockerfile (and .ci/schemathesis.sh): built once, reused.
-cargo build --release --locked --bin double-support
-binary="${CARGO_TARGET_DIR:-target}/release/double-support"
+# The suites' build (as .ci/schemathesis.sh's; Cargo.toml's `suites` profile): built once, reused.
+cargo build --profile suites --locked --bin double-support
+binary="${CARGO_TARGET_DIR:-target}/suites/double-support"
 
 echo "== rolling restart behind $(haproxy -v | head -n 1)"
 exec python3 deploy/test/rolling_restart.py --binary "$binary" "$@"
