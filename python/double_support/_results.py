@@ -962,12 +962,23 @@ class Fit(_Study):
       the ``verdict``.
     - ``fit``: the inputs ``fitted``, ``held`` and ``tied``, each input's spread over the DSPs,
       the mean singular values, residuals, and the model's DSP beside the measured one.
+    - ``periodic_gait``: with ``speed_mean``, the subject's periodic gait at the measured stride
+      and DSP share (``subject``, the solved step ``inputs``, the step's ``summary``,
+      ``feasible``, ``iterations``, and the ``measured`` stride and DSP beside the gait's); None
+      without ``speed_mean``, or where no such gait is found (then ``warnings`` has
+      ``no_periodic_gait_for_trace``).
     - ``dsps``: every DSP with its samples, its line and its fit.
     - ``to_pandas(part)``: ``"dsps"`` (default; one row per DSP) or ``"events"`` (one row per
       heel strike or toe-off).
     """
 
     __slots__ = ()
+
+    @property
+    def periodic_gait(self) -> Optional[Dict[str, Any]]:
+        """The subject's periodic gait at the measured stride (``/gait``'s subject form with the
+        fit's subject, ``speed_mean`` and ``dsp_fraction = 2 × dsp_share``), or None."""
+        return self._raw().get("periodic_gait")
 
     def _get(self, name: str) -> Any:
         return self._raw().get(name)

@@ -1,6 +1,7 @@
 """``double_support.fit``: the real trace of docs/fit.md in process and through the service, the
-same answer as the command line's, a DataFrame in and out, and the refusals of bad traces with
-their column, sample and time."""
+same answer as the command line's, a DataFrame in and out, the refusals of bad traces with
+their column, sample and time, and with a walking speed the subject's periodic gait, the same as
+``double_support.gait``'s."""
 
 from __future__ import annotations
 
@@ -127,3 +128,37 @@ def test_a_bad_trace_is_refused_in_process_and_by_the_service_alike(
     with pytest.raises(ds.InvalidInput) as remote:
         client.fit(data)
     assert remote.value.errors == local.value.errors
+
+
+def test_with_a_walking_speed_the_fit_has_the_subjects_periodic_gait(client: ds.Client) -> None:
+    fit = ds.fit(columns(), hip_height=0.92, speed_mean=1.0)
+    gait = fit.periodic_gait
+    stride = fit.stride["mean"]
+    # The fit's subject, the step length speed x stride / 2, the DSP's share of a step.
+    assert gait["subject"] == {
+        "mass": fit.subject["mass"],
+        "hip_height": 0.92,
+        "speed_mean": 1.0,
+        "foot_separation": fit.subject["foot_separation"],
+        "dsp_fraction": 2 * fit.dsp_share,
+        "gravity": 9.81,
+    }
+    summary = gait["summary"]
+    assert abs(summary["cadence"] / 60 - 2 / stride) < 1e-9
+    assert abs(summary["dsp_fraction"] - 2 * fit.dsp_share) < 1e-10
+    assert abs(summary["dsp_duration"] - fit.dsp["mean"]) < 1e-10
+    assert gait["measured"]["stride_model"] == 2 * summary["step_duration"]
+    assert gait["measured"]["stride_measured"] == stride
+    assert abs(gait["inputs"]["theta_rear_start"] - -0.2258) < 5e-5
+    assert fit.units["periodic_gait.summary.cadence"] == "steps/min"
+    # The same numbers as double_support.gait's subject form.
+    direct = ds.gait(subject=gait["subject"])
+    assert direct.summary == summary
+    solved = {i["name"]: i["value"] for i in direct.step_inputs}
+    for name in ("theta_rear_start", "speed_start", "theta_front_end", "front_force_end"):
+        assert solved[name] == gait["inputs"][name], name
+    # Through the service, the same; without a speed, none.
+    remote = client.fit(short(), hip_height=0.92, speed_mean=1.0)
+    assert remote.periodic_gait == ds.fit(short(), hip_height=0.92, speed_mean=1.0).periodic_gait
+    assert remote.periodic_gait is not None
+    assert ds.fit(short(), hip_height=0.92).periodic_gait is None

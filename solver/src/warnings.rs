@@ -25,6 +25,10 @@
 //!   that is not an interior optimum the starts agree on ([`of_optimum`], from its
 //!   [`Diagnosis`]), each with what was measured.
 //!
+//! - [`WarningCode::NoPeriodicGaitForTrace`]: a force-plate trace's subject, given a walking
+//!   speed, has no periodic gait at it with the measured DSP share (the front end words it, with
+//!   the subject and the gait's own reason).
+//!
 //! The last two of the inputs' are also given for a subject's mass and walking speed outside the DSP's inputs
 //! (a gait's subject, target or sweep, a trace's settings): [`mass_looks_like_grams`] and
 //! [`speed_looks_like_km_per_hour`] take the quantity's name and leave `parameter` empty, for the
@@ -75,11 +79,13 @@ pub enum WarningCode {
     ObjectiveFlat,
     /// The starts of an optimisation end apart.
     StartsDisagree,
+    /// A trace's subject has no periodic gait at its walking speed and measured DSP share.
+    NoPeriodicGaitForTrace,
 }
 
 impl WarningCode {
     /// Every code.
-    pub const ALL: [WarningCode; 11] = [
+    pub const ALL: [WarningCode; 12] = [
         WarningCode::FrontForceForPaperBody,
         WarningCode::StartRateForPaperGeometry,
         WarningCode::AngleLooksLikeDegrees,
@@ -91,6 +97,7 @@ impl WarningCode {
         WarningCode::OptimumOnBound,
         WarningCode::ObjectiveFlat,
         WarningCode::StartsDisagree,
+        WarningCode::NoPeriodicGaitForTrace,
     ];
 
     /// The stable name: never changes once released.
@@ -107,6 +114,7 @@ impl WarningCode {
             WarningCode::OptimumOnBound => "optimum_on_bound",
             WarningCode::ObjectiveFlat => "objective_flat",
             WarningCode::StartsDisagree => "starts_disagree",
+            WarningCode::NoPeriodicGaitForTrace => "no_periodic_gait_for_trace",
         }
     }
 
@@ -145,6 +153,9 @@ impl WarningCode {
             }
             WarningCode::StartsDisagree => {
                 "The starts that meet every constraint end more than 1e-3 of an input's box apart, or their objectives more than 1e-6 of its scale apart: a local optimum is likely"
+            }
+            WarningCode::NoPeriodicGaitForTrace => {
+                "`/fit` with `speed_mean`: the subject's periodic gait at that speed, the fit's step length and the measured DSP share of a step (`periodic_gait`) could not be found, and is left out; the sentence gives the subject and why"
             }
         }
     }

@@ -1,7 +1,8 @@
 //! `/fit` through every front end of the root crate: the real trace of docs/fit.md (JSON and CSV,
 //! the router and the command line, the same answer), traces made from the model itself (the
-//! identifiable inputs recovered to 1e-6, and within a stated tolerance under noise), and every
-//! refusal of a bad trace with its field, sample index and time.
+//! identifiable inputs recovered to 1e-6, and within a stated tolerance under noise), every
+//! refusal of a bad trace with its field, sample index and time, and with a walking speed the
+//! subject's periodic gait at the measured stride (`periodic_gait`), the same as `/gait`'s.
 
 use std::io::Write;
 use std::process::{Command, Stdio};
@@ -152,6 +153,15 @@ fn check_real(a: &Value) {
         .collect();
     assert!(sv[2] < 0.01 * sv[0] && sv[3] < 1e-4 * sv[0], "{sv:?}");
     close(&fit["theta_rear_start"]["mean"], -0.236, 1e-3);
+    // No walking speed, no periodic gait (nor its units).
+    assert!(a.get("periodic_gait").is_none(), "{}", a["periodic_gait"]);
+    assert!(
+        a["units"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .all(|k| !k.starts_with("periodic_gait"))
+    );
 }
 
 #[tokio::test]
@@ -642,4 +652,221 @@ async fn a_mass_in_grams_and_a_speed_in_km_per_hour_are_warned_about_in_a_fit() 
     // The settings in their units: no warning.
     let (_, a, _) = post(json_request(&real_body())).await;
     assert_eq!(a["warnings"], json!([]));
+}
+
+fn gait_request(body: &Value) -> Request<Body> {
+    Request::post("/gait")
+        .header(header::CONTENT_TYPE, "application/json")
+        .body(Body::from(serde_json::to_vec(body).unwrap()))
+        .unwrap()
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// The periodic gait's inputs as `/gait` lists them (`step_inputs`), by name.
+fn step_input(gait: &Value, name: &str) -> Value {
+    gait["step_inputs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|i| i["name"] == name)
+        .unwrap_or_else(|| panic!("no {name} in {}", gait["step_inputs"]))["value"]
+        .clone()
+}
+
+/// `/gait`'s subject answer has the numbers of `/fit`'s `periodic_gait`, exactly.
+fn check_same_as_gait(periodic: &Value, direct: &Value) {
+    assert_eq!(direct["form"], "subject");
+    assert_eq!(direct["step"]["summary"], periodic["summary"]);
+    for name in [
+        "theta_rear_start",
+        "speed_start",
+        "theta_front_end",
+        "front_force_end",
+    ] {
+        assert_eq!(step_input(direct, name), periodic["inputs"][name], "{name}");
+    }
+    assert_eq!(
+        direct["step"]["constraints"]["feasible"],
+        periodic["feasible"]
+    );
+    assert_eq!(direct["periodic"]["iterations"], periodic["iterations"]);
+}
+
+#[tokio::test]
+async fn with_a_walking_speed_the_answer_has_the_subjects_periodic_gait_at_the_measured_stride() {
+    // The real trace at an assumed 1.0 m/s and 0.92 m hip (its source gives neither), the step
+    // length left to the stride: L = V × stride / 2.
+    let (t, vertical) = real_columns();
+    let body =
+        json!({"trace": {"t": t, "vertical": vertical}, "hip_height": 0.92, "speed_mean": 1.0});
+    let (status, a, _) = post(json_request(&body)).await;
+    assert_eq!(status, StatusCode::OK, "{a}");
+    assert_eq!(a["warnings"], json!([]));
+    let g = &a["periodic_gait"];
+    let (stride, dsp) = (num(&a["stride"]["mean"]), num(&a["dsp"]["mean"]));
+    // The subject is the fit's own, with the measured DSP's share of a step: a stride is two
+    // steps, each with one DSP, so twice the share of the stride.
+    assert_eq!(a["subject"]["foot_separation_origin"], "stride");
+    assert!((num(&a["subject"]["foot_separation"]) - stride / 2.0).abs() <= 1e-12);
+    let subject = json!({
+        "mass": a["subject"]["mass"],
+        "hip_height": 0.92,
+        "speed_mean": 1.0,
+        "foot_separation": a["subject"]["foot_separation"],
+        "dsp_fraction": 2.0 * num(&a["dsp_share"]),
+        "gravity": 9.81,
+    });
+    assert_eq!(g["subject"], subject);
+    assert!((num(&subject["dsp_fraction"]) - 2.0 * dsp / stride).abs() <= 1e-15);
+    // By construction, to the periodic solver's 1e-10: a step of L = V × stride / 2 at V takes
+    // half the measured stride (the cadence is 2 / stride per second), and its DSP is the
+    // measured share of it, so the measured mean DSP.
+    let s = &g["summary"];
+    assert!((num(&s["step_duration"]) - stride / 2.0).abs() <= 1e-10);
+    assert!((num(&s["cadence"]) / 60.0 - 2.0 / stride).abs() <= 1e-9);
+    assert!((num(&s["dsp_fraction"]) - 2.0 * dsp / stride).abs() <= 1e-10);
+    assert!((num(&s["dsp_duration"]) - dsp).abs() <= 1e-10);
+    assert!((num(&s["step_speed_mean"]) - 1.0).abs() <= 1e-10);
+    assert!(num(&s["speed_mismatch"]).abs() <= 1e-10);
+    let m = &g["measured"];
+    assert_eq!(m["stride_measured"], a["stride"]["mean"]);
+    assert_eq!(num(&m["stride_model"]), 2.0 * num(&s["step_duration"]));
+    assert!((num(&m["stride_model"]) - stride).abs() <= 2e-10);
+    assert_eq!(m["dsp_measured"], a["dsp"]["mean"]);
+    assert_eq!(m["dsp_model"], s["dsp_duration"]);
+    assert_eq!(m["dsp_fraction_measured"], subject["dsp_fraction"]);
+    assert_eq!(m["dsp_fraction_model"], s["dsp_fraction"]);
+    // The step's inputs: the start speed is the step's, the front force the constant-height one
+    // `m g / cos θ_Ff`; the figures docs/fit.md gives beside the DSP fit's.
+    let i = &g["inputs"];
+    assert_eq!(i["speed_start"], s["speed_start"]);
+    let weight = num(&a["subject"]["mass"]) * 9.81;
+    let constant_height = weight / num(&i["theta_front_end"]).cos();
+    assert!((num(&i["front_force_end"]) / constant_height - 1.0).abs() <= 1e-12);
+    let close = |v: &Value, want: f64, tol: f64| {
+        let v = num(v);
+        assert!((v - want).abs() <= tol, "{v} vs {want}");
+    };
+    close(&i["theta_rear_start"], -0.2258, 5e-5);
+    close(&i["speed_start"], 1.1063, 5e-5);
+    close(&i["theta_front_end"], 0.2285, 5e-5);
+    close(&i["front_force_end"], 985.2, 0.05);
+    assert_eq!(g["feasible"], true);
+    // Beside the fit, which holds V_i at the walking speed: a shallower rear leg and a smaller
+    // front force for the periodic gait's faster start.
+    assert_eq!(a["fit"]["speed_start_held"], 1.0);
+    assert!(num(&i["theta_rear_start"]) > num(&a["fit"]["theta_rear_start"]["mean"]));
+    assert!(num(&i["front_force_end"]) < num(&a["fit"]["front_force_end"]["mean"]));
+    for (path, unit) in [
+        ("periodic_gait.inputs.theta_rear_start", "rad"),
+        ("periodic_gait.inputs.front_force_end", "N"),
+        ("periodic_gait.summary.cadence", "steps/min"),
+        ("periodic_gait.summary.dsp_fraction", "1"),
+        ("periodic_gait.measured.stride_model", "s"),
+    ] {
+        assert_eq!(a["units"][path], unit, "{path}");
+    }
+    // An independent path: `/gait`'s subject form with the subject built from the fit's figures
+    // above gives the same numbers, bit for bit.
+    let (status, direct, _) = post(gait_request(&json!({"subject": subject}))).await;
+    assert_eq!(status, StatusCode::OK, "{direct}");
+    check_same_as_gait(g, &direct);
+}
+
+/// The first 7 s of the real trace (five stances): a quick fit.
+fn head_csv() -> String {
+    CSV.lines().take(700).map(|l| format!("{l}\n")).collect()
+}
+
+#[tokio::test]
+async fn a_given_step_length_sets_the_gaits_stride_and_a_gait_that_cannot_be_found_is_a_warning() {
+    let head = head_csv();
+    // With the step length given, the gait's stride is 2 L / V, whatever the trace's; its DSP
+    // share is still the measured one.
+    let query = "?hip_height=0.92&speed_mean=1.1&foot_separation=0.65";
+    let (status, a, _) = post(csv_request(query, &head)).await;
+    assert_eq!(status, StatusCode::OK, "{a}");
+    let g = &a["periodic_gait"];
+    assert_eq!(g["subject"]["foot_separation"], 0.65);
+    let s = &g["summary"];
+    assert!((num(&s["step_duration"]) - 0.65 / 1.1).abs() <= 1e-10);
+    assert!((num(&g["measured"]["stride_model"]) - 2.0 * 0.65 / 1.1).abs() <= 2e-10);
+    assert!((num(&s["dsp_fraction"]) - 2.0 * num(&a["dsp_share"])).abs() <= 1e-10);
+    assert!(
+        (num(&g["measured"]["stride_measured"]) - num(&g["measured"]["stride_model"])).abs() > 0.01
+    );
+    let (status, direct, _) = post(gait_request(&json!({"subject": g["subject"]}))).await;
+    assert_eq!(status, StatusCode::OK, "{direct}");
+    check_same_as_gait(g, &direct);
+    // The command line prints the same answer.
+    let (ok, from_cli) = cli(
+        &[
+            "--hip-height",
+            "0.92",
+            "--speed-mean",
+            "1.1",
+            "--foot-separation",
+            "0.65",
+        ],
+        head.as_bytes(),
+    );
+    assert!(ok, "{from_cli}");
+    assert_eq!(from_cli, a);
+
+    // A slow walk with a long step has no periodic gait: the fit is answered, the gait left out
+    // with a warning that gives `/gait`'s own reason for the same subject.
+    let query = "?hip_height=0.92&speed_mean=0.1&foot_separation=1.5";
+    let (status, a, _) = post(csv_request(query, &head)).await;
+    assert_eq!(status, StatusCode::OK, "{a}");
+    assert!(a.get("periodic_gait").is_none());
+    assert!(a["fit"]["fitted_dsps"].as_u64().unwrap() > 0);
+    assert!(
+        a["units"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .all(|k| !k.starts_with("periodic_gait"))
+    );
+    let warnings = a["warnings"].as_array().unwrap();
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert_eq!(warnings[0]["code"], "no_periodic_gait_for_trace");
+    assert_eq!(warnings[0]["field"], "speed_mean");
+    let message = warnings[0]["message"].as_str().unwrap();
+    assert!(
+        message.starts_with("no periodic gait for this trace at speed_mean 0.1 m/s"),
+        "{message}"
+    );
+    assert!(message.contains("foot_separation: 1.5 m"), "{message}");
+    let subject = json!({
+        "mass": a["subject"]["mass"],
+        "hip_height": 0.92,
+        "speed_mean": 0.1,
+        "foot_separation": 1.5,
+        "dsp_fraction": 2.0 * num(&a["dsp_share"]),
+        "gravity": 9.81,
+    });
+    let (status, refused, _) = post(gait_request(&json!({"subject": subject}))).await;
+    assert_eq!(status, StatusCode::UNPROCESSABLE_ENTITY, "{refused}");
+    assert_eq!(refused["errors"][0]["field"], "subject");
+    let reason = refused["errors"][0]["message"].as_str().unwrap();
+    assert!(message.contains(reason), "{message} lacks {reason}");
+    // The per-DSP CSV has no place for the gait; its warning heads the table.
+    let request = Request::post(format!("/fit{query}"))
+        .header(header::CONTENT_TYPE, "text/csv")
+        .header(header::ACCEPT, "text/csv")
+        .body(Body::from(head.clone()))
+        .unwrap();
+    let (status, table, _) = post(request).await;
+    assert_eq!(status, StatusCode::OK);
+    let lines: Vec<&str> = table.as_str().unwrap().lines().collect();
+    assert!(
+        lines[0].starts_with("# warning no_periodic_gait_for_trace (speed_mean): no periodic gait"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[1].starts_with("dsp,rising_foot,"));
+    assert_eq!(lines.len(), 2 + a["dsps"].as_array().unwrap().len());
 }

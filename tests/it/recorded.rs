@@ -21,7 +21,10 @@
 //! `diagnosis.*` units are taken out (JSON, NDJSON, CSV comment lines and warning columns,
 //! Arrow tables read back; `/gait` and `/fit`'s own files, recorded on a branch beside those
 //! warnings, likewise: 8 HTTP answers and 3 command-line runs, each differing by
-//! `paper_gravity_for_subject` alone); never to make a difference go away).
+//! `paper_gravity_for_subject` alone); for `/fit`'s `periodic_gait` — CHANGELOG.md, issue 22 —
+//! after checking that the one `/fit` case giving `speed_mean` (95 kg, 30 N, 1.1 m/s: 1 HTTP
+//! answer and 1 command-line run in `gait-fit-*.jsonl.gz`) was the only one to differ, and only
+//! by `periodic_gait` and its `periodic_gait.*` units; never to make a difference go away).
 
 use std::io::{Read, Write};
 use std::process::{Command, Stdio};

@@ -865,6 +865,20 @@ fn the_spec_describes_every_quantity_of_a_response_in_the_unit_of_its_units_obje
     )
     .unwrap();
     assert!(fit["dsps"][0]["fit"].is_object(), "the first DSP is fitted");
+    // With a walking speed: the periodic gait at the measured stride, and its units.
+    let with_speed = double_support::api::fit::FitSettings {
+        hip_height: Some(0.92),
+        speed_mean: Some(1.1),
+        ..Default::default()
+    };
+    let fit_gait = serde_json::to_value(
+        double_support::api::PreparedFit::from_csv(head.as_bytes(), with_speed)
+            .unwrap()
+            .run(double_support_solver::Deadline::default())
+            .unwrap(),
+    )
+    .unwrap();
+    assert!(fit_gait["periodic_gait"].is_object(), "{fit_gait}");
     let mut misnamed = Vec::new();
     for (schema, response) in [
         ("SolveResponse", &solve),
@@ -875,6 +889,7 @@ fn the_spec_describes_every_quantity_of_a_response_in_the_unit_of_its_units_obje
         ("GaitResponse", &subject),
         ("GaitResponse", &gait_sweep),
         ("FitResponse", &fit),
+        ("FitResponse", &fit_gait),
     ] {
         let units = response["units"].as_object().expect("a units object");
         assert!(!units.is_empty());

@@ -4,7 +4,9 @@
 //! with the settings beside it; both are read from a reader as they arrive, so that a large trace
 //! is never held as text and as numbers at once. The answer: the gait events, the durations with
 //! their spreads, the body weight and where it came from, each double support's straight-line
-//! test, the model fitted to each, and a summary of both.
+//! test, the model fitted to each, and a summary of both; with a walking speed, the subject's
+//! periodic gait at the measured stride and DSP share (`/gait`'s subject form, the solver's
+//! `subject_gait`).
 //!
 //! Every refusal of the solver's trace checks ([`TraceError`], [`DetectionError`]) is worded here,
 //! at its field path (`trace.vertical`), with the sample's index and time: the solver names
@@ -16,8 +18,11 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+use super::gait::{
+    GaitForm, STEP_UNITS, StepSummary, SubjectSpec as GaitSubject, error_text, step_summary,
+};
 use super::units::Units;
-use super::warnings::Warning;
+use super::warnings::{Warning, WarningCode};
 use super::{ApiError, Cost, Endpoint, HASH_PREFIX, Meta};
 use double_support_solver::Deadline;
 use double_support_solver::fit::analysis::swing_noise;
@@ -28,6 +33,8 @@ use double_support_solver::fit::{
     Analysis, Column, Columns, Detection, DetectionError, FitError, FitReport, Gait, LineTest,
     Spread, SubjectSpec, Trace, TraceError, TraceInput, TraceRules, analyse,
 };
+use double_support_solver::gait::{GaitError, Stature, StepOptions, SubjectInput, subject_gait};
+use double_support_solver::limits::Count;
 use double_support_solver::params::Parameter;
 use double_support_solver::text::{figure, number};
 // The wire's field error (a path and words): the trace's refusals are worded here.
@@ -122,7 +129,8 @@ pub struct FitSettings {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hip_height: Option<f64>,
     /// The walking (treadmill) speed, m/s: the start speed held in the fit, and with the stride
-    /// the step length `speed × stride / 2` when `foot_separation` is left out.
+    /// the step length `speed × stride / 2` when `foot_separation` is left out. Given, the answer
+    /// also has the subject's periodic gait at it (`periodic_gait`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_mean: Option<f64>,
     /// `L`, the step length, m; left out, `speed_mean × stride / 2`, or the paper's.
@@ -151,7 +159,8 @@ pub struct FitRequest {
     /// `y0`, m; left out, the paper's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hip_height: Option<f64>,
-    /// The walking speed, m/s.
+    /// The walking speed, m/s; given, the answer also has the subject's periodic gait at it
+    /// (`periodic_gait`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed_mean: Option<f64>,
     /// `L`, m; left out, `speed_mean × stride / 2`, or the paper's.
@@ -1040,6 +1049,50 @@ pub struct FitSummary {
     pub duration_error_max: f64,
 }
 
+/// The measured figures beside the periodic gait's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct GaitBesideTrace {
+    /// The measured mean stride, s (`stride.mean`).
+    pub stride_measured: f64,
+    /// The gait's stride, `2 × summary.step_duration`, s: the measured one when the step length
+    /// is `speed_mean × stride / 2` (left out), `2 L / speed_mean` when `foot_separation` is
+    /// given.
+    pub stride_model: f64,
+    /// The measured mean DSP, s (`dsp.mean`).
+    pub dsp_measured: f64,
+    /// The gait's DSP, `summary.dsp_duration`, s.
+    pub dsp_model: f64,
+    /// The measured DSP's share of a step, `dsp.mean / (stride.mean / 2) = 2 × dsp_share` (a
+    /// stride has two steps, each with one DSP): the gait's target, dimensionless.
+    pub dsp_fraction_measured: f64,
+    /// The gait's `summary.dsp_fraction`, dimensionless.
+    pub dsp_fraction_model: f64,
+}
+
+/// The subject's periodic gait at the measured stride: the whole step (DSP and single support,
+/// docs/model.md §9) repeating itself at `speed_mean`, with the fit's step length and the
+/// measured DSP share, as `/gait` answers `{"subject": subject}`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct PeriodicGaitFit {
+    /// The `/gait` subject it is: the fit's mass, hip height, step length and gravity,
+    /// `speed_mean`, and `dsp_fraction = 2 × dsp_share`. `{"subject": this}` to `/gait` gives
+    /// the same gait with its trajectory and stride.
+    pub subject: GaitSubject,
+    /// The gait's step inputs (`theta_rear_start`, `speed_start`, `theta_front_end` solved,
+    /// `front_force_end` the constant-height force), beside `fit`'s means fitted DSP by DSP.
+    pub inputs: Inputs,
+    /// The step's figures.
+    pub summary: StepSummary,
+    /// Whether the step holds its unilateral and friction constraints.
+    pub feasible: bool,
+    /// Newton iterations.
+    pub iterations: usize,
+    /// The measured stride and DSP beside the gait's.
+    pub measured: GaitBesideTrace,
+}
+
 /// The answer of `/fit`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -1060,7 +1113,8 @@ pub struct FitResponse {
     pub stride: Durations,
     /// DSP durations, s.
     pub dsp: Durations,
-    /// The mean DSP over the mean stride, dimensionless: each DSP's share of the stride.
+    /// The mean DSP over the mean stride, dimensionless: each DSP's share of the stride (a
+    /// stride has two DSPs; twice this is the DSP's share of a step, `/gait`'s `dsp_fraction`).
     pub dsp_share: f64,
     /// The body weight used.
     pub body_weight: BodyWeight,
@@ -1070,11 +1124,19 @@ pub struct FitResponse {
     pub linearity: Linearity,
     /// The fit's summary, or `null` if no DSP could be fitted.
     pub fit: Option<FitSummary>,
+    /// With `speed_mean`: the subject's periodic gait (`/gait`'s subject form) at that speed, the
+    /// fit's step length and the measured DSP's share of a step. Absent without `speed_mean`,
+    /// and where no such gait is found (then the warning `no_periodic_gait_for_trace` says why).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[cfg_attr(feature = "openapi", schema(nullable = false))]
+    pub periodic_gait: Option<PeriodicGaitFit>,
     /// Every DSP, in time order.
     pub dsps: Vec<DspOut>,
     /// The unit of each quantity.
     pub units: Units,
-    /// Always empty: kept for the shape every answer has.
+    /// Valid settings that are probably not what was meant (`mass_looks_like_grams`,
+    /// `speed_looks_like_km_per_hour`), and `no_periodic_gait_for_trace`; empty when there is
+    /// none.
     pub warnings: Vec<Warning>,
     /// The settings with every default written out.
     pub inputs: FitSettings,
@@ -1199,6 +1261,125 @@ impl PreparedFit {
             .map_err(|e| ApiError::Invalid(crate::error::Paths::TOP.errors(&e)))?;
         deadline.check()?;
         Ok((gait, analysis))
+    }
+}
+
+/// The units of `periodic_gait`.
+fn add_periodic_gait_units(units: &mut Units) {
+    for (path, unit) in [
+        ("subject.mass", "kg"),
+        ("subject.hip_height", "m"),
+        ("subject.speed_mean", "m/s"),
+        ("subject.foot_separation", "m"),
+        ("subject.dsp_fraction", "1"),
+        ("subject.gravity", "m/s^2"),
+        ("inputs.theta_rear_start", "rad"),
+        ("inputs.speed_start", "m/s"),
+        ("inputs.theta_front_end", "rad"),
+        ("inputs.front_force_end", "N"),
+        ("measured.stride_measured", "s"),
+        ("measured.stride_model", "s"),
+        ("measured.dsp_measured", "s"),
+        ("measured.dsp_model", "s"),
+        ("measured.dsp_fraction_measured", "1"),
+        ("measured.dsp_fraction_model", "1"),
+    ] {
+        units.insert(format!("periodic_gait.{path}"), unit.to_string());
+    }
+    let summary = STEP_UNITS
+        .iter()
+        .filter(|(path, _)| path.starts_with("summary."));
+    for (path, unit) in summary {
+        units.insert(format!("periodic_gait.{path}"), unit.to_string());
+    }
+}
+
+/// The subject's periodic gait at the measured stride, from the answer's own figures: `/gait`'s
+/// subject form (the solver's `subject_gait`, at `/gait`'s default numerics and samples) with
+/// the fit's subject, `speed_mean`, and the measured DSP's share of a step, `2 × dsp_share`.
+/// `Ok(Err(warning))` where it has none; an error only past the deadline.
+fn periodic_gait(
+    answer: &FitResponse,
+    speed_mean: f64,
+    deadline: Deadline,
+) -> Result<Result<PeriodicGaitFit, Warning>, ApiError> {
+    use double_support_solver::warnings::figure as five;
+    let used = &answer.subject;
+    let dsp_fraction = 2.0 * answer.dsp_share;
+    let subject = GaitSubject {
+        mass: used.mass,
+        hip_height: Some(used.hip_height),
+        leg_length: None,
+        speed_mean,
+        foot_separation: used.foot_separation,
+        dsp_fraction: Some(dsp_fraction),
+        gravity: Some(used.gravity),
+        min_normal_force: None,
+        friction_coefficient: None,
+    };
+    let base = double_support_solver::params::paper_input();
+    let input = SubjectInput {
+        mass: used.mass,
+        stature: Stature::HipHeight(used.hip_height),
+        speed_mean,
+        foot_separation: used.foot_separation,
+        dsp_fraction: Some(dsp_fraction),
+        gravity: Some(used.gravity),
+        min_normal_force: base.min_normal_force,
+        friction_coefficient: base.friction_coefficient,
+    };
+    let numerics =
+        double_support_solver::Numerics::parse(&crate::inputs::Numerics::default().resolve())
+            .map_err(|_| ApiError::Internal)?;
+    let options = StepOptions {
+        samples_per_phase: Count::GaitSamples.or_default(None),
+    };
+    match subject_gait(&input, &numerics, options, deadline) {
+        Ok(found) => {
+            let g = &found.gait;
+            let p = g.step.params.params();
+            let summary = step_summary(&g.step);
+            Ok(Ok(PeriodicGaitFit {
+                subject,
+                inputs: Inputs {
+                    theta_rear_start: p.theta_rear_start(),
+                    speed_start: p.speed_start(),
+                    theta_front_end: p.theta_front_end(),
+                    front_force_end: p.front_force_end(),
+                },
+                summary,
+                feasible: g.step.constraints.feasible,
+                iterations: g.iterations,
+                measured: GaitBesideTrace {
+                    stride_measured: answer.stride.mean,
+                    stride_model: 2.0 * summary.step_duration,
+                    dsp_measured: answer.dsp.mean,
+                    dsp_model: summary.dsp_duration,
+                    dsp_fraction_measured: dsp_fraction,
+                    dsp_fraction_model: summary.dsp_fraction,
+                },
+            }))
+        }
+        Err(GaitError::DeadlineExceeded) => Err(ApiError::Deadline(None)),
+        Err(e) => Ok(Err(Warning {
+            code: WarningCode::NoPeriodicGaitForTrace,
+            field: Some("speed_mean".into()),
+            message: format!(
+                "no periodic gait for this trace at speed_mean {} m/s, so periodic_gait is left \
+                 out: /gait's subject {{mass: {} kg, hip_height: {} m, speed_mean: {} m/s, \
+                 foot_separation: {} m, dsp_fraction: {} (2 x dsp_share), gravity: {} m/s^2}} \
+                 has none ({})",
+                number(speed_mean),
+                five(used.mass),
+                five(used.hip_height),
+                number(speed_mean),
+                five(used.foot_separation),
+                five(dsp_fraction),
+                five(used.gravity),
+                error_text(GaitForm::Subject, e)
+            ),
+            points: None,
+        })),
     }
 }
 
@@ -1353,7 +1534,17 @@ impl Endpoint for PreparedFit {
 
     fn run(&self, deadline: Deadline) -> Result<FitResponse, ApiError> {
         let (gait, analysis) = self.analyse(&deadline)?;
-        Ok(response(self, &gait, &analysis))
+        let mut answer = response(self, &gait, &analysis);
+        if let Some(speed_mean) = self.settings.speed_mean {
+            match periodic_gait(&answer, speed_mean, deadline)? {
+                Ok(found) => {
+                    add_periodic_gait_units(&mut answer.units);
+                    answer.periodic_gait = Some(found);
+                }
+                Err(warning) => answer.warnings.push(warning),
+            }
+        }
+        Ok(answer)
     }
 
     fn warnings(response: &FitResponse) -> &[Warning] {
@@ -1370,7 +1561,13 @@ impl Endpoint for PreparedFit {
             output: 24 * samples + (64 << 10),
             // In solves: each DSP's Levenberg-Marquardt fit takes tens of DSP solves, and a
             // DSP comes about every 60 samples at 100 Hz; one per sample bounds it.
-            work: samples.max(1),
+            work: samples.max(1)
+                + if self.settings.speed_mean.is_some() {
+                    // The periodic gait: a Newton solve of a few steps (as `/gait`'s subject).
+                    10
+                } else {
+                    0
+                },
         }
     }
 }
@@ -1592,6 +1789,7 @@ fn response(prepared: &PreparedFit, gait: &Gait, a: &Analysis) -> FitResponse {
             verdict,
         },
         fit,
+        periodic_gait: None,
         dsps,
         units,
         warnings: stated_warnings(&prepared.given),

@@ -172,7 +172,7 @@ pub struct SubjectSpec {
         schema(exclusive_minimum = 0.0, exclusive_maximum = 1.0)
     )]
     pub dsp_fraction: Option<f64>,
-    /// m/s²; default 9.81 (a subject walks on Earth).
+    /// Gravity, m/s^2; default 9.81 (a subject walks on Earth).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gravity: Option<f64>,
     /// The least normal force the rear leg must keep (as `params.min_normal_force`).
@@ -1439,7 +1439,7 @@ fn canonical(request: &GaitRequest, form: GaitForm, params: &Params) -> GaitRequ
 }
 
 /// A sweep point's error, in words with the field it is about.
-fn error_text(form: GaitForm, e: GaitError) -> String {
+pub(crate) fn error_text(form: GaitForm, e: GaitError) -> String {
     match gait_error(form, e, &[]) {
         ApiError::Invalid(errors) => errors
             .iter()
@@ -1538,8 +1538,28 @@ fn hand_over(h: &gait::step::HandOver) -> HandOver {
     }
 }
 
-fn step_answer(step: &gait::Step) -> StepAnswer {
+/// A step's figures, as `/gait` answers them (also `/fit`'s periodic gait's).
+pub(crate) fn step_summary(step: &gait::Step) -> StepSummary {
     let s = &step.summary;
+    StepSummary {
+        dsp_duration: s.dsp_duration,
+        ssp_duration: s.ssp_duration,
+        step_duration: s.step_duration,
+        speed_start: s.speed_start,
+        speed_lift_off: s.speed_lift_off,
+        speed_next: s.speed_next,
+        speed_mismatch: s.speed_mismatch,
+        ssp_speed_min: s.ssp_speed_min,
+        mid_stance_time: s.mid_stance_time,
+        step_speed_mean: s.speed_mean,
+        dsp_speed_mean: step.dsp.summary.speed_mean,
+        cadence: s.cadence,
+        dsp_fraction: s.dsp_fraction,
+        orbital_energy: s.orbital_energy,
+    }
+}
+
+fn step_answer(step: &gait::Step) -> StepAnswer {
     let w = &step.work;
     let c = &step.constraints;
     let mut trajectory = StepTrajectory::default();
@@ -1554,22 +1574,7 @@ fn step_answer(step: &gait::Step) -> StepAnswer {
         trajectory.fore_aft_leading.push(x.leading.fore_aft);
     }
     StepAnswer {
-        summary: StepSummary {
-            dsp_duration: s.dsp_duration,
-            ssp_duration: s.ssp_duration,
-            step_duration: s.step_duration,
-            speed_start: s.speed_start,
-            speed_lift_off: s.speed_lift_off,
-            speed_next: s.speed_next,
-            speed_mismatch: s.speed_mismatch,
-            ssp_speed_min: s.ssp_speed_min,
-            mid_stance_time: s.mid_stance_time,
-            step_speed_mean: s.speed_mean,
-            dsp_speed_mean: step.dsp.summary.speed_mean,
-            cadence: s.cadence,
-            dsp_fraction: s.dsp_fraction,
-            orbital_energy: s.orbital_energy,
-        },
+        summary: step_summary(step),
         work: StepWork {
             dsp: Work {
                 rear: work_split(&w.dsp.rear),

@@ -39,6 +39,9 @@ pub enum WarningCode {
     ObjectiveFlat,
     /// `/optimize`: the feasible starts end apart (`diagnosis.starts`).
     StartsDisagree,
+    /// `/fit` with `speed_mean`: the subject has no periodic gait at that speed, the fit's step
+    /// length and the measured DSP share of a step; `periodic_gait` is left out.
+    NoPeriodicGaitForTrace,
 }
 
 impl WarningCode {
@@ -56,6 +59,7 @@ impl WarningCode {
             WarningCode::OptimumOnBound => Code::OptimumOnBound.code(),
             WarningCode::ObjectiveFlat => Code::ObjectiveFlat.code(),
             WarningCode::StartsDisagree => Code::StartsDisagree.code(),
+            WarningCode::NoPeriodicGaitForTrace => Code::NoPeriodicGaitForTrace.code(),
         }
     }
 }
@@ -74,6 +78,7 @@ impl From<Code> for WarningCode {
             Code::OptimumOnBound => WarningCode::OptimumOnBound,
             Code::ObjectiveFlat => WarningCode::ObjectiveFlat,
             Code::StartsDisagree => WarningCode::StartsDisagree,
+            Code::NoPeriodicGaitForTrace => WarningCode::NoPeriodicGaitForTrace,
         }
     }
 }
