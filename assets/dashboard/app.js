@@ -1717,7 +1717,7 @@ async function runFit() {
   if (traceText === null) return;
   const error = $("trace-error");
   const query = new URLSearchParams();
-  for (const [name, id] of [["threshold", "trace-threshold"], ["hip_height", "trace-hip"], ["foot_separation", "trace-step"]]) {
+  for (const [name, id] of [["threshold", "trace-threshold"], ["hip_height", "trace-hip"], ["foot_separation", "trace-step"], ["speed_mean", "trace-speed"]]) {
     if ($(id).value.trim() !== "") query.set(name, $(id).value.trim());
   }
   setPending(1);
@@ -1790,8 +1790,25 @@ function drawFit() {
     `largest deviation ${v.max_deviation.mean.toFixed(3)} body weights; ${fit.linearity.verdict === "linear_within_noise" ? "linear within the noise" : "not linear within the noise"}` +
     (fit.linearity.noise !== null ? ` (${fit.linearity.noise.toFixed(4)} body weights in swing).` : ".") +
     (f ? ` Fitted ${f.fitted.join(", ")} (held ${f.held.join(", ") || "none"}${f.tied.length ? `; ${f.tied.join(", ")}` : ""}): residual ${f.vertical_rms.mean.toFixed(3)} body weights RMS, model DSP ${f.duration.mean.toFixed(4)} s against ${f.measured_duration.mean.toFixed(4)} s measured.` : "") +
+    periodicGaitNote(fit) +
     ` DSP ${k + 1}: R² ${line.r_squared.toFixed(3)}, largest deviation ${line.max_deviation.toFixed(3)} body weights at ${line.max_deviation_at.toFixed(2)} of it.`;
   document.body.dataset.fits = String(Number(document.body.dataset.fits || 0) + 1);
+}
+
+/// With a walking speed, the subject's periodic gait at the measured stride beside the fit
+/// (`periodic_gait`), or why there is none (the warning `no_periodic_gait_for_trace`).
+function periodicGaitNote(fit) {
+  const g = fit.periodic_gait;
+  if (g) {
+    const s = g.subject;
+    const i = g.inputs;
+    const m = g.measured;
+    return ` The periodic gait at ${s.speed_mean} m/s (step ${s.foot_separation.toFixed(4)} m, DSP ${(100 * s.dsp_fraction).toFixed(1)} % of the step): ` +
+      `θ_Ri ${i.theta_rear_start.toFixed(4)} rad, V_i ${i.speed_start.toFixed(4)} m/s, θ_Ff ${i.theta_front_end.toFixed(4)} rad, F_iSSP ${i.front_force_end.toFixed(1)} N; ` +
+      `stride ${m.stride_model.toFixed(4)} s against ${m.stride_measured.toFixed(4)} s measured, DSP ${m.dsp_model.toFixed(4)} s against ${m.dsp_measured.toFixed(4)} s.`;
+  }
+  const missing = (fit.warnings || []).find((w) => w.code === "no_periodic_gait_for_trace");
+  return missing ? ` No periodic gait at this speed: ${missing.message}.` : "";
 }
 
 function startFit() {
@@ -1811,7 +1828,7 @@ function startFit() {
     traceName = file.name;
     runFit();
   });
-  for (const id of ["trace-threshold", "trace-hip", "trace-step"]) $(id).addEventListener("change", () => runFit());
+  for (const id of ["trace-threshold", "trace-hip", "trace-step", "trace-speed"]) $(id).addEventListener("change", () => runFit());
   $("trace-dsp").addEventListener("input", () => drawFit());
 }
 

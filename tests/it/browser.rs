@@ -819,6 +819,36 @@ fn the_trace_panel_fits_the_example_trace(page: &mut Page) {
             .unwrap()
             .is_empty()
     );
+    // With a walking speed and the step length left to the stride: the periodic gait at the
+    // measured stride beside the fit (docs/fit.md's figures at 1.0 m/s).
+    assert!(!note.contains("periodic gait"), "{note:?}");
+    page.eval(
+        "(() => { document.getElementById('trace-step').value = ''; \
+         const speed = document.getElementById('trace-speed'); speed.value = '1.0'; \
+         speed.dispatchEvent(new Event('change')); return true; })()",
+    );
+    page.wait_for(
+        "the example trace fitted at 1.0 m/s",
+        "Number(document.body.dataset.fits || 0) >= 2",
+    );
+    let note = page.eval("document.getElementById('trace-note').textContent");
+    let note = note.as_str().unwrap();
+    for words in [
+        "The periodic gait at 1 m/s (step 0.6003 m, DSP 25.0 % of the step)",
+        "θ_Ri -0.2258 rad, V_i 1.1063 m/s, θ_Ff 0.2285 rad, F_iSSP 985.2 N",
+        "stride 1.2007 s against 1.2007 s measured, DSP 0.1501 s against 0.1501 s.",
+    ] {
+        assert!(note.contains(words), "{note:?} lacks {words:?}");
+    }
+    page.eval(
+        "(() => { document.getElementById('trace-step').value = '0.6'; \
+         const speed = document.getElementById('trace-speed'); speed.value = ''; \
+         speed.dispatchEvent(new Event('change')); return true; })()",
+    );
+    page.wait_for(
+        "the example trace fitted again without a speed",
+        "Number(document.body.dataset.fits || 0) >= 3",
+    );
 }
 
 fn the_new_inputs_and_figures_are_there(page: &mut Page, before: &BTreeMap<String, Value>) {

@@ -870,3 +870,56 @@ async fn a_given_step_length_sets_the_gaits_stride_and_a_gait_that_cannot_be_fou
     assert!(lines[1].starts_with("dsp,rising_foot,"));
     assert_eq!(lines.len(), 2 + a["dsps"].as_array().unwrap().len());
 }
+
+#[tokio::test]
+async fn rawdata_at_its_belt_speed_has_a_periodic_gait_beside_the_fit_with_fore_aft_force() {
+    // tests/data/rawdata.txt (docs/fit.md): 67.2 kg, the trochanter's 0.9185 m, the belt's
+    // 0.936 m/s; one foot's plate with its fore-aft force (columns 1, 14 and 15).
+    let (mut t, mut fore_aft, mut vertical) = (Vec::new(), Vec::new(), Vec::new());
+    for line in include_str!("../data/rawdata.txt").lines() {
+        if line.starts_with('%') || line.trim().is_empty() {
+            continue;
+        }
+        let row: Vec<f64> = line
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect();
+        t.push(row[0]);
+        fore_aft.push(row[13]);
+        vertical.push(row[14]);
+    }
+    let body = json!({
+        "trace": {"t": t, "vertical": vertical, "fore_aft": fore_aft},
+        "mass": 67.2, "hip_height": 0.9185, "speed_mean": 0.936,
+    });
+    let (status, a, _) = post(json_request(&body)).await;
+    assert_eq!(status, StatusCode::OK, "{a}");
+    assert_eq!(a["dsps"].as_array().unwrap().len(), 2);
+    assert_eq!(
+        a["fit"]["fitted"],
+        json!(["theta_rear_start", "theta_front_end", "front_force_end"])
+    );
+    let g = &a["periodic_gait"];
+    let (stride, dsp) = (num(&a["stride"]["mean"]), num(&a["dsp"]["mean"]));
+    let s = &g["summary"];
+    assert!((num(&g["subject"]["foot_separation"]) - 0.936 * stride / 2.0).abs() <= 1e-12);
+    assert!((num(&s["cadence"]) / 60.0 - 2.0 / stride).abs() <= 1e-9);
+    assert!((num(&s["dsp_duration"]) - dsp).abs() <= 1e-10);
+    assert!((num(&s["dsp_fraction"]) - 2.0 * num(&a["dsp_share"])).abs() <= 1e-10);
+    let close = |v: &Value, want: f64, tol: f64| {
+        let v = num(v);
+        assert!((v - want).abs() <= tol, "{v} vs {want}");
+    };
+    // The figures docs/fit.md sets beside the fit's and the markers'.
+    close(&s["dsp_fraction"], 0.2510, 5e-5);
+    close(&g["inputs"]["theta_rear_start"], -0.2113, 5e-5);
+    close(&g["inputs"]["speed_start"], 1.0348, 5e-5);
+    close(&g["inputs"]["theta_front_end"], 0.2136, 5e-5);
+    close(&g["inputs"]["front_force_end"], 674.56, 0.005);
+    close(&a["fit"]["theta_rear_start"]["mean"], -0.3314, 5e-5);
+    close(&a["fit"]["theta_front_end"]["mean"], 0.0883, 5e-5);
+    close(&a["fit"]["front_force_end"]["mean"], 666.47, 0.005);
+    let (status, direct, _) = post(gait_request(&json!({"subject": g["subject"]}))).await;
+    assert_eq!(status, StatusCode::OK, "{direct}");
+    check_same_as_gait(g, &direct);
+}
