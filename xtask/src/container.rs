@@ -470,7 +470,15 @@ impl HostBuild {
         crate::process::run(
             root,
             &cargo,
-            &["build", "--profile", "suites", "--locked", "--bin", "double-support"].map(String::from),
+            &[
+                "build",
+                "--profile",
+                "suites",
+                "--locked",
+                "--bin",
+                "double-support",
+            ]
+            .map(String::from),
             None,
         )?;
         let binary = crate::process::target_dir(root).join("suites/double-support");
