@@ -300,10 +300,16 @@ mod tests {
 
     /// Evaluations of `brent` over the Alefeld–Potra–Shi set at `xtol` 1e-7 and 1e-15 (the
     /// reference's, as measured when this test was written).
-    const BRENT_EVALUATIONS: usize = 1380;
+    const BRENT_EVALUATIONS: usize = 3453;
     /// Evaluations of `safeguarded_newton` over the set's problems with a derivative, three
     /// starts each: with the derivative, and without it.
     const NEWTON_EVALUATIONS: (usize, usize) = (1509, 7938);
+    /// SciPy's plain Newton iteration's evaluations over the starts it shares with
+    /// `safeguarded_newton` (as `aps_reference.tsv` lists them), the starts, and the problems.
+    const NEWTON_AGAINST_SCIPY: (usize, usize, usize) = (637, 120, 37);
+    /// `brent`'s evaluations and SciPy's `brentq`'s over the set at both tolerances, and the
+    /// problems where the two return the same root.
+    const BRENT_AGAINST_SCIPY: (usize, usize, usize) = (3453, 3453, 181);
 
     /// Brent's `zero` as netlib's `zeroin.f` writes it (Brent 1973, ch. 4, the goto structure
     /// kept as a loop with labels in comments): the reference whose every evaluated abscissa
@@ -461,8 +467,8 @@ mod tests {
         }
     }
 
-    /// The test set's problems 1–14 with the parameters of its table (a selection where the
-    /// table has many).
+    /// The test set's problems 1–15 with the parameters of its table (a selection where the
+    /// table has many; all of problem 15's).
     fn alefeld_potra_shi() -> Vec<Problem> {
         let mut set = Vec::new();
         set.push(problem(
@@ -614,7 +620,89 @@ mod tests {
                 (-1e4, std::f64::consts::FRAC_PI_2),
             ));
         }
+        for n in (20..=40).chain((100..=1000).step_by(100)) {
+            let n = f64::from(n);
+            set.push(problem(
+                format!("15, n = {n}"),
+                move |x: f64| {
+                    if x < 0.0 {
+                        -0.859
+                    } else if x > 2e-3 / (1.0 + n) {
+                        std::f64::consts::E - 1.859
+                    } else {
+                        ((n + 1.0) * x / 2.0 * 1000.0).exp() - 1.859
+                    }
+                },
+                None,
+                (-1e4, 1e-4),
+            ));
+        }
         set
+    }
+
+    /// SciPy's counts on the same set: `aps_reference.py` beside the file wrote them (its
+    /// docstring says how, and what each column is).
+    const SCIPY_REFERENCE: &str = include_str!("../../tests/data/aps_reference.tsv");
+
+    /// The rows of [`SCIPY_REFERENCE`] of one kind (`brentq` or `newton`), split in fields.
+    fn scipy_rows(kind: &str) -> Vec<Vec<&'static str>> {
+        SCIPY_REFERENCE
+            .lines()
+            .filter(|line| !line.starts_with('#'))
+            .map(|line| line.split('\t').collect::<Vec<_>>())
+            .filter(|fields| fields[0] == kind)
+            .collect()
+    }
+
+    fn number(field: &str) -> f64 {
+        field
+            .parse()
+            .unwrap_or_else(|e| panic!("{field:?} in the reference: {e}"))
+    }
+
+    /// Brent's method spends, problem by problem of the Alefeld–Potra–Shi set (problems 1–15,
+    /// 104 in all) at `xtol` 1e-7 and 1e-15, the evaluations SciPy's `brentq` spends (an
+    /// implementation independent of this one and of the test's `zeroin`), with `rtol = 4 ε`,
+    /// SciPy's own bound that makes its stopping width this one's bit for bit. The two differ
+    /// in how they round the interpolation (SciPy writes the inverse quadratic step with divided
+    /// differences) and stop at `<` where this one stops at `≤`, so where the root they return
+    /// differs in its last bits the counts may differ by one; that is where they may.
+    #[test]
+    fn brent_spends_scipys_brentq_evaluations_on_the_alefeld_potra_shi_set() {
+        let set = alefeld_potra_shi();
+        let rows = scipy_rows("brentq");
+        assert_eq!(rows.len(), 2 * set.len(), "a row per problem and tolerance");
+        let (mut ours, mut theirs, mut same_root) = (0, 0, 0);
+        for row in rows {
+            let [_, name, xtol, evaluations, root] = row[..] else {
+                panic!("{row:?}")
+            };
+            let p = set
+                .iter()
+                .find(|p| p.name == name)
+                .unwrap_or_else(|| panic!("no problem {name:?}"));
+            let (xtol, root) = (number(xtol), number(root));
+            let evaluations: usize = evaluations.parse().unwrap();
+            let (a, b) = p.bracket;
+            let r = brent(&*p.f, a, b, (p.f)(a), (p.f)(b), xtol, 200).unwrap();
+            assert_eq!(r.iterations, evaluations, "problem {name}, xtol {xtol}");
+            if r.x == root {
+                same_root += 1;
+            } else {
+                // Both within the tolerance of the root, or (problem 13, whose value underflows
+                // to zero near it) both where the function is exactly zero.
+                assert!(
+                    (r.x - root).abs() <= 2.0 * xtol + 4.0 * f64::EPSILON * root.abs()
+                        || ((p.f)(r.x), (p.f)(root)) == (0.0, 0.0),
+                    "problem {name}, xtol {xtol}: {} against SciPy's {root}",
+                    r.x
+                );
+            }
+            ours += r.iterations;
+            theirs += evaluations;
+        }
+        eprintln!("brent: {ours} evaluations, SciPy's brentq {theirs}; {same_root} same roots");
+        assert_eq!((ours, theirs, same_root), BRENT_AGAINST_SCIPY);
     }
 
     /// Brent's method evaluates exactly the abscissae of the reference `zeroin`, problem by
@@ -655,6 +743,55 @@ mod tests {
         }
         eprintln!("brent: {total} evaluations over the set at two tolerances");
         assert_eq!(total, BRENT_EVALUATIONS);
+    }
+
+    /// From the starts (a tenth, two tenths, … of the way into the bracket) where SciPy's plain
+    /// `newton` never takes a step that the bisection safeguard would refuse, the safeguarded
+    /// iteration is that plain one: it evaluates as many points as SciPy's, and its last is
+    /// SciPy's last, bit for bit (SciPy's root is one step further, below the tolerance). A
+    /// Newton step computed otherwise (its sign, its quotient), or a safeguard that fires where
+    /// it should not, changes the count or the point.
+    #[test]
+    fn newton_spends_scipys_newton_evaluations_where_no_safeguard_is_needed() {
+        let set = alefeld_potra_shi();
+        let rows = scipy_rows("newton");
+        let (mut evaluated, mut problems) = (0, std::collections::BTreeSet::new());
+        for row in &rows {
+            let [_, name, start, xtol, evaluations, last] = row[..] else {
+                panic!("{row:?}")
+            };
+            let p = set
+                .iter()
+                .find(|p| p.name == name)
+                .unwrap_or_else(|| panic!("no problem {name:?}"));
+            let df = p.df.as_ref().expect("a derivative");
+            let (lo, hi) = p.bracket;
+            let (start, xtol, last) = (number(start), number(xtol), number(last));
+            let bracket = Bracket {
+                lo,
+                hi,
+                f_lo: (p.f)(lo),
+                f_hi: (p.f)(hi),
+            };
+            let r = safeguarded_newton(|x| ((p.f)(x), Some(df(x))), bracket, start, xtol, 100)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(
+                (r.iterations, r.x),
+                (evaluations.parse().unwrap(), last),
+                "problem {name}, from {start}"
+            );
+            evaluated += r.iterations;
+            problems.insert(name);
+        }
+        eprintln!(
+            "newton: {evaluated} evaluations from {} starts on {} problems",
+            rows.len(),
+            problems.len()
+        );
+        assert_eq!(
+            (evaluated, rows.len(), problems.len()),
+            NEWTON_AGAINST_SCIPY
+        );
     }
 
     /// The safeguarded Newton iteration evaluates exactly the reference's abscissae on the
