@@ -307,6 +307,8 @@ mod tests {
     /// SciPy's plain Newton iteration's evaluations over the starts it shares with
     /// `safeguarded_newton` (as `aps_reference.tsv` lists them), the starts, and the problems.
     const NEWTON_AGAINST_SCIPY: (usize, usize, usize) = (637, 120, 37);
+    /// `brent`'s evaluations on the random brackets (the reference's, likewise).
+    const BRENT_RANDOM_EVALUATIONS: usize = 48539;
     /// `brent`'s evaluations and SciPy's `brentq`'s over the set at both tolerances, and the
     /// problems where the two return the same root.
     const BRENT_AGAINST_SCIPY: (usize, usize, usize) = (3453, 3453, 181);
@@ -638,6 +640,87 @@ mod tests {
             ));
         }
         set
+    }
+
+    /// A xorshift generator's next number in `[0, 1)`: the random problems below, fixed.
+    fn uniform(state: &mut u64) -> f64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Brent's method evaluates exactly the reference `zeroin`'s abscissae on 3,000 random
+    /// problems chosen for the paths the test set rarely takes: brackets symmetric about zero
+    /// (where `b + a` and `b − a` differ most), ends given in either order, ends of equal
+    /// magnitude, and functions with plateaus (a clipped line, a step), where consecutive values
+    /// tie exactly; tolerances from 0 (to the ulp) to 1e-2 of the bracket.
+    #[test]
+    fn brent_evaluates_the_reference_zeroins_abscissae_on_random_brackets() {
+        let mut state = 0x00b7_e470_u64;
+        let mut evaluations = 0;
+        for case in 0..3000 {
+            let mut next = || uniform(&mut state);
+            let root = 4.0 * next() - 2.0;
+            let slope = 10f64.powf(4.0 * next() - 2.0);
+            let shape = case % 6;
+            let f = move |x: f64| -> f64 {
+                let u = x - root;
+                match shape {
+                    0 => u * (1.0 + slope * u * u),
+                    1 => u * u * u,
+                    2 => (slope * u).tanh(),
+                    3 => (slope * u).clamp(-1.0, 1.0),
+                    4 => {
+                        if u < 0.0 {
+                            -1.0
+                        } else {
+                            1.0
+                        }
+                    }
+                    _ => x.exp() - root.exp(),
+                }
+            };
+            let width = 10f64.powf(4.0 * next() - 2.0);
+            let (mut a, mut b) = match case % 4 {
+                // Symmetric about zero (where it holds the root).
+                0 => (-(root.abs() + width), root.abs() + width),
+                // Symmetric about the root: ends of equal magnitude for the odd shapes.
+                1 => (root - width, root + width),
+                _ => (root - width * next(), root + width * next()),
+            };
+            if case % 3 == 0 {
+                std::mem::swap(&mut a, &mut b);
+            }
+            let (fa, fb) = (f(a), f(b));
+            if fa * fb >= 0.0 {
+                continue;
+            }
+            let tol = [0.0, 1e-15, 1e-9, 1e-5, 1e-2][case % 5] * (b - a).abs();
+            let mut seen = Vec::new();
+            let r = brent(
+                |x| {
+                    seen.push(x);
+                    f(x)
+                },
+                a,
+                b,
+                fa,
+                fb,
+                tol,
+                400,
+            )
+            .unwrap_or_else(|e| panic!("case {case}: {e}"));
+            let (reference, x) = zeroin(&f, a, b, tol, 400);
+            assert_eq!(
+                seen, reference,
+                "case {case}: shape {shape}, [{a}, {b}], tol {tol}"
+            );
+            assert_eq!((r.x, r.iterations), (x, seen.len()), "case {case}");
+            evaluations += seen.len();
+        }
+        eprintln!("brent: {evaluations} evaluations on the random brackets");
+        assert_eq!(evaluations, BRENT_RANDOM_EVALUATIONS);
     }
 
     /// SciPy's counts on the same set: `aps_reference.py` beside the file wrote them (its

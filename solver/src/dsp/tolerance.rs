@@ -149,4 +149,20 @@ mod tests {
         let missed = Tolerance::new(1e-10, 0.0, 0.5, 700.0, 1.0, 1e-6);
         assert_eq!(missed.position(), Tolerance::SAFETY * 2e-10 + 2e-6);
     }
+
+    /// Every term of `ρ = K (rtol (1 + |T|) + atol / y0) + |miss| / y0` at once, each a power of
+    /// two so that the sum is exact: a leg leaning either way (`T` of either sign), `atol` over
+    /// the hip height, a miss of either sign; and the friction ratio's tolerance is `ρ` itself.
+    #[test]
+    fn the_position_tolerance_adds_each_of_its_terms() {
+        for (tan_max, miss) in [(3.0, 0.25), (-3.0, -0.25)] {
+            let t = Tolerance::new(0.125, 0.5, 4.0, 2.0, tan_max, miss);
+            let rho = Tolerance::SAFETY * (0.125 * 4.0 + 0.5 / 4.0) + 0.25 / 4.0;
+            assert_eq!(t.position(), rho, "T {tan_max}, miss {miss}");
+            assert_eq!(t.ratio(), rho);
+            assert_eq!(t.normal_force(), 2.0 * rho);
+            assert_eq!(t.leg_force(), 2.0 * rho * 4.0);
+            assert_eq!(t.power(0.5), 2.0 * rho * 4.0 * 0.5);
+        }
+    }
 }
