@@ -308,7 +308,7 @@ mod tests {
     /// `safeguarded_newton` (as `aps_reference.tsv` lists them), the starts, and the problems.
     const NEWTON_AGAINST_SCIPY: (usize, usize, usize) = (637, 120, 37);
     /// `brent`'s evaluations on the random brackets (the reference's, likewise).
-    const BRENT_RANDOM_EVALUATIONS: usize = 48539;
+    const BRENT_RANDOM_EVALUATIONS: usize = 92007;
     /// `brent`'s evaluations and SciPy's `brentq`'s over the set at both tolerances, and the
     /// problems where the two return the same root.
     const BRENT_AGAINST_SCIPY: (usize, usize, usize) = (3453, 3453, 181);
@@ -650,7 +650,7 @@ mod tests {
         (*state >> 11) as f64 / (1u64 << 53) as f64
     }
 
-    /// Brent's method evaluates exactly the reference `zeroin`'s abscissae on 3,000 random
+    /// Brent's method evaluates exactly the reference `zeroin`'s abscissae on 5,000 random
     /// problems chosen for the paths the test set rarely takes: brackets symmetric about zero
     /// (where `b + a` and `b − a` differ most), ends given in either order, ends of equal
     /// magnitude, and functions with plateaus (a clipped line, a step), where consecutive values
@@ -659,11 +659,11 @@ mod tests {
     fn brent_evaluates_the_reference_zeroins_abscissae_on_random_brackets() {
         let mut state = 0x00b7_e470_u64;
         let mut evaluations = 0;
-        for case in 0..3000 {
+        for case in 0..5000 {
             let mut next = || uniform(&mut state);
             let root = 4.0 * next() - 2.0;
             let slope = 10f64.powf(4.0 * next() - 2.0);
-            let shape = case % 6;
+            let shape = (9.0 * next()) as usize;
             let f = move |x: f64| -> f64 {
                 let u = x - root;
                 match shape {
@@ -678,25 +678,30 @@ mod tests {
                             1.0
                         }
                     }
-                    _ => x.exp() - root.exp(),
+                    5 => x.exp() - root.exp(),
+                    // A kink at the root: the interpolations extrapolate across it.
+                    6 => u * if u < 0.0 { 1.0 } else { slope },
+                    // An infinite slope at the root.
+                    7 => u.abs().powf(0.2).copysign(u),
+                    _ => u * u.abs(),
                 }
             };
             let width = 10f64.powf(4.0 * next() - 2.0);
-            let (mut a, mut b) = match case % 4 {
+            let (mut a, mut b) = match (4.0 * next()) as usize {
                 // Symmetric about zero (where it holds the root).
                 0 => (-(root.abs() + width), root.abs() + width),
                 // Symmetric about the root: ends of equal magnitude for the odd shapes.
                 1 => (root - width, root + width),
                 _ => (root - width * next(), root + width * next()),
             };
-            if case % 3 == 0 {
+            if next() < 0.3 {
                 std::mem::swap(&mut a, &mut b);
             }
             let (fa, fb) = (f(a), f(b));
             if fa * fb >= 0.0 {
                 continue;
             }
-            let tol = [0.0, 1e-15, 1e-9, 1e-5, 1e-2][case % 5] * (b - a).abs();
+            let tol = [0.0, 1e-15, 1e-9, 1e-5, 1e-2, 1e-1][(6.0 * next()) as usize] * (b - a).abs();
             let mut seen = Vec::new();
             let r = brent(
                 |x| {
@@ -721,6 +726,53 @@ mod tests {
         }
         eprintln!("brent: {evaluations} evaluations on the random brackets");
         assert_eq!(evaluations, BRENT_RANDOM_EVALUATIONS);
+    }
+
+    /// The line through `(x₀, y₀), (x₁, y₁), …` (increasing `x`), constant past its ends.
+    fn polyline(points: &'static [(f64, f64)]) -> impl Fn(f64) -> f64 {
+        move |x| {
+            let i = points[1..]
+                .iter()
+                .position(|p| x <= p.0)
+                .map_or(points.len() - 1, |i| i + 1);
+            let ((x0, y0), (x1, y1)) = (points[i - 1], points[i]);
+            y0 + (x - x0) / (x1 - x0) * (y1 - y0)
+        }
+    }
+
+    /// An interpolation step exactly at its bound (`2p = min(3mq − |tol q|, |e q|)`, which these
+    /// polylines reach with every number exact; a search of random dyadic polylines found them)
+    /// is refused for a bisection, as in `zeroin` (`2p ≥ …` bisects): accepting it evaluates
+    /// other points, and four more on the second polyline.
+    #[test]
+    fn brent_refuses_an_interpolation_step_exactly_at_its_bound() {
+        for (points, root, evaluations) in [
+            (&[(-2.5, 1.5), (-1.5, 1.5), (1.5, -3.0)][..], -0.5, 3),
+            (&[(-3.5, 3.5), (-2.0, -1.0), (0.5, -2.5)][..], -7.0 / 3.0, 3),
+        ] {
+            let f = polyline(points);
+            let (a, b) = (points[0].0, points[points.len() - 1].0);
+            let mut seen = Vec::new();
+            let r = brent(
+                |x| {
+                    seen.push(x);
+                    f(x)
+                },
+                a,
+                b,
+                f(a),
+                f(b),
+                0.0,
+                100,
+            )
+            .unwrap();
+            assert_eq!(seen, zeroin(&f, a, b, 0.0, 100).0, "{points:?}");
+            assert_eq!(seen.len(), evaluations, "{points:?}: {seen:?}");
+            assert!(
+                (r.x - root).abs() <= 4.0 * f64::EPSILON,
+                "{points:?}: {r:?}"
+            );
+        }
     }
 
     /// SciPy's counts on the same set: `aps_reference.py` beside the file wrote them (its
