@@ -28,9 +28,10 @@ Two kinds of rows, tab-separated:
   bisection safeguard of the solver's `safeguarded_newton` (every step strictly
   inside the bracket that the signs seen so far leave, and strictly shorter than
   half the step before, the first one than half the bracket): there the two
-  iterations are the same, and the solver evaluates the same points (the last
-  one being SciPy's last but one, whose step was below XTOL). EVALUATIONS is
-  SciPy's `iterations`; ROOT is the point SciPy evaluated last.
+  iterations are the same, and the solver evaluates the same points (SciPy
+  returns the point one step, below XTOL, past the last it evaluated; the solver
+  returns that last one). EVALUATIONS is SciPy's `iterations`; ROOT is the last
+  point SciPy evaluated.
 """
 
 import math
