@@ -33,7 +33,7 @@ use double_support_solver::fit::{
     Analysis, Column, Columns, Detection, DetectionError, FitError, FitReport, Gait, LineTest,
     Spread, SubjectSpec, Trace, TraceError, TraceInput, TraceRules, analyse,
 };
-use double_support_solver::gait::{GaitError, Stature, StepOptions, SubjectInput, subject_gait};
+use double_support_solver::gait::{GaitError, Stature, StepOptions, subject_gait};
 use double_support_solver::limits::Count;
 use double_support_solver::params::Parameter;
 use double_support_solver::text::{figure, number};
@@ -1317,17 +1317,7 @@ fn periodic_gait(
         min_normal_force: None,
         friction_coefficient: None,
     };
-    let base = double_support_solver::params::paper_input();
-    let input = SubjectInput {
-        mass: used.mass,
-        stature: Stature::HipHeight(used.hip_height),
-        speed_mean,
-        foot_separation: used.foot_separation,
-        dsp_fraction: Some(dsp_fraction),
-        gravity: Some(used.gravity),
-        min_normal_force: base.min_normal_force,
-        friction_coefficient: base.friction_coefficient,
-    };
+    let input = subject.input(Stature::HipHeight(used.hip_height));
     let numerics =
         double_support_solver::Numerics::parse(&crate::inputs::Numerics::default().resolve())
             .map_err(|_| ApiError::Internal)?;

@@ -183,6 +183,29 @@ pub struct SubjectSpec {
     pub friction_coefficient: Option<f64>,
 }
 
+impl SubjectSpec {
+    /// The solver's subject at `stature` (the hip height or the leg length this spec gives):
+    /// the paper's least normal force and friction coefficient where it gives none.
+    pub fn input(&self, stature: Stature) -> SubjectInput {
+        let base = solver::params::paper_input();
+        SubjectInput {
+            mass: self.mass,
+            stature,
+            speed_mean: self.speed_mean,
+            foot_separation: self.foot_separation,
+            dsp_fraction: self.dsp_fraction,
+            gravity: self.gravity,
+            min_normal_force: self
+                .min_normal_force
+                .map(Into::into)
+                .unwrap_or(base.min_normal_force),
+            friction_coefficient: self
+                .friction_coefficient
+                .unwrap_or(base.friction_coefficient),
+        }
+    }
+}
+
 /// A classic curve of walking energetics, each a periodic gait in `speed_start`,
 /// `theta_rear_start` and `theta_front_end` at a DSP fraction.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -992,24 +1015,8 @@ impl Endpoint for PreparedGait {
                         None
                     }
                 };
-                let base = solver::params::paper_input();
-                let min_normal_force = s
-                    .min_normal_force
-                    .map(Into::into)
-                    .unwrap_or(base.min_normal_force);
-                let friction_coefficient =
-                    s.friction_coefficient.unwrap_or(base.friction_coefficient);
                 if let Some(stature) = stature {
-                    work = Some(Job::Subject(SubjectInput {
-                        mass: s.mass,
-                        stature,
-                        speed_mean: s.speed_mean,
-                        foot_separation: s.foot_separation,
-                        dsp_fraction: s.dsp_fraction,
-                        gravity: s.gravity,
-                        min_normal_force,
-                        friction_coefficient,
-                    }));
+                    work = Some(Job::Subject(s.input(stature)));
                 }
             }
             _ => {
