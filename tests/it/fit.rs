@@ -155,13 +155,7 @@ fn check_real(a: &Value) {
     close(&fit["theta_rear_start"]["mean"], -0.236, 1e-3);
     // No walking speed, no periodic gait (nor its units).
     assert!(a.get("periodic_gait").is_none(), "{}", a["periodic_gait"]);
-    assert!(
-        a["units"]
-            .as_object()
-            .unwrap()
-            .keys()
-            .all(|k| !k.starts_with("periodic_gait"))
-    );
+    assert_no_periodic_gait_units(a);
 }
 
 #[tokio::test]
@@ -823,13 +817,7 @@ async fn a_given_step_length_sets_the_gaits_stride_and_a_gait_that_cannot_be_fou
     assert_eq!(status, StatusCode::OK, "{a}");
     assert!(a.get("periodic_gait").is_none());
     assert!(a["fit"]["fitted_dsps"].as_u64().unwrap() > 0);
-    assert!(
-        a["units"]
-            .as_object()
-            .unwrap()
-            .keys()
-            .all(|k| !k.starts_with("periodic_gait"))
-    );
+    assert_no_periodic_gait_units(&a);
     let warnings = a["warnings"].as_array().unwrap();
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     assert_eq!(warnings[0]["code"], "no_periodic_gait_for_trace");
@@ -922,4 +910,15 @@ async fn rawdata_at_its_belt_speed_has_a_periodic_gait_beside_the_fit_with_fore_
     let (status, direct, _) = post(gait_request(&json!({"subject": g["subject"]}))).await;
     assert_eq!(status, StatusCode::OK, "{direct}");
     check_same_as_gait(g, &direct);
+}
+
+/// An answer without `periodic_gait` names none of its units either.
+fn assert_no_periodic_gait_units(a: &Value) {
+    assert!(
+        a["units"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .all(|k| !k.starts_with("periodic_gait"))
+    );
 }
