@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every example of README.md and docs/*.md — the console commands (curl against the service, the
-# command line) with what they print, and the ```json answers under them — run against the optimised
-# binary (the `suites` profile) and compared in full, `…` standing for what a document leaves out
+# command line) with what they print, and the ```json answers under them — run against the
+# debug binary (the test build's; SUITES_PROFILE=suites for an optimised one) and compared in
+# full, `…` standing for what a document leaves out
 # (docs/refresh_examples.py says exactly how). The examples that run Python need the package and
 # run in python/run-tests.sh (python/tests/test_doc_examples.py). When the figures move,
 # `python3 docs/refresh_examples.py` rewrites them all (add `--python target/python-test-venv/bin/python`
@@ -9,12 +10,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# The suites' build (shared with .ci/schemathesis.sh; Cargo.toml's `suites` profile).
-cargo build --profile suites --locked --bin double-support
+# The test build's binary, as .ci/schemathesis.sh's (SUITES_PROFILE picks another profile).
+profile="${SUITES_PROFILE:-dev}"
+cargo build --profile "$profile" --locked --bin double-support
+dir="$profile"; [ "$profile" = dev ] && dir=debug
 # The examples pipe answers through jq.
 if ! command -v jq >/dev/null 2>&1; then
   sudo=""; [ "$(id -u)" = 0 ] || sudo=sudo
   $sudo apt-get update -qq && $sudo apt-get install -y -qq jq >/dev/null
 fi
 echo "== the documents' examples against the optimised binary"
-python3 docs/refresh_examples.py --check --binary "${CARGO_TARGET_DIR:-target}/suites/double-support"
+python3 docs/refresh_examples.py --check --binary "${CARGO_TARGET_DIR:-target}/$dir/double-support"

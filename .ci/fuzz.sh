@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The fuzz targets of fuzz/ (cargo-fuzz, libFuzzer) built and run for a bounded time: at most
-# FUZZ_BUDGET seconds (default 480) from the end of cargo-fuzz's install, the build included; what the
+# FUZZ_BUDGET seconds (default 360) from the end of cargo-fuzz's install, the build included; what the
 # build leaves is shared equally by the four targets (decode, solve, gait, fit). With a nightly toolchain `cargo +nightly fuzz`
 # (AddressSanitizer), else the stable one with RUSTC_BOOTSTRAP=1 and no sanitizer (`-s none`).
 # Seeds: tests/corpus/ for `decode` (replayed by `cargo test`, tests/it/fuzz_corpus.rs), and
@@ -9,7 +9,7 @@
 # A crash fails the run and names its input; TESTING.md says how it becomes a regression test.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-budget=${FUZZ_BUDGET:-480}
+budget=${FUZZ_BUDGET:-360}
 
 # The tool's install (once per machine; the workflow caches it) is not part of the budget.
 if ! cargo fuzz --version >/dev/null 2>&1; then

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Python package's tests, from nothing: a fresh virtual environment, `pip install ./python`
-# (maturin builds the extension with the `suites` profile, release without LTO, as the other
-# suites' binary) with the pinned test dependencies, the
+# (maturin builds the extension with the debug profile, whose solver and wire crate Cargo.toml
+# optimises, sharing the test build's artifacts) with the pinned test dependencies, the
 # project's binary for the command-line and HTTP comparisons, clippy on the extension (which the
 # workspace's default members leave out), then pytest, which also runs docs/python.md.
 #
@@ -30,7 +30,7 @@ fi
 echo "== python: fresh venv at $venv" >&2
 rm -rf "$venv"
 "$python" -m venv "$venv"
-MATURIN_PEP517_ARGS="--profile suites" "$venv/bin/python" -m pip install --quiet \
+MATURIN_PEP517_ARGS="--profile dev" "$venv/bin/python" -m pip install --quiet \
     --disable-pip-version-check -r python/requirements-test.txt "./python[pandas,client,dask]"
 
 echo "== python: pytest" >&2

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # A rolling restart behind a real load balancer, on loopback: HAProxy (deploy/haproxy/haproxy.cfg)
-# in front of three replicas of the optimised binary (`suites` profile), under a steady mixed load. The restart must
+# in front of three replicas of the test build's binary (SUITES_PROFILE picks another
+# profile), under a steady mixed load. The restart must
 # lose no request; a SIGKILL afterwards may lose at most the requests in flight (figure printed).
 # See deploy/test/rolling_restart.py for the phases. Installs HAProxy (Debian's package) if it is
 # missing, builds that binary (shared with the other suites), and takes about 15 s.
@@ -19,9 +20,11 @@ if ! command -v haproxy >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends haproxy
 fi
 
-# The suites' build (as .ci/schemathesis.sh's; Cargo.toml's `suites` profile): built once, reused.
-cargo build --profile suites --locked --bin double-support
-binary="${CARGO_TARGET_DIR:-target}/suites/double-support"
+# The test build's binary, as .ci/schemathesis.sh's: built once, reused.
+profile="${SUITES_PROFILE:-dev}"
+cargo build --profile "$profile" --locked --bin double-support
+dir="$profile"; [ "$profile" = dev ] && dir=debug
+binary="${CARGO_TARGET_DIR:-target}/$dir/double-support"
 
 echo "== rolling restart behind $(haproxy -v | head -n 1)"
 exec python3 deploy/test/rolling_restart.py --binary "$binary" "$@"

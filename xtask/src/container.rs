@@ -15,8 +15,8 @@
 //!    flags ([`BUILD_HOST_FLAGS`]); the doc's `docker` lines must be the same commands.
 //! 4. Each image, started with the doc's `podman run` line (detached, on a free port): the labels,
 //!    the uid, the read-only root, the startup log (version and configuration), `/healthz`, a
-//!    `/solve` and its Arrow form byte for byte against the host's own build (the `suites`
-//!    profile, release without LTO: its server and its command line), the image's command line against the same, the `HEALTHCHECK` read
+//!    `/solve` and its Arrow form byte for byte against the host's own build (the debug build
+//!    the other suites run, its solver and wire crate optimised: its server and its command line), the image's command line against the same, the `HEALTHCHECK` read
 //!    from the image and run with `podman exec` and `podman healthcheck run`, and a SIGTERM while
 //!    a sweep is in flight: the sweep's answer arrives whole, the container exits 0 before
 //!    `podman stop`'s timeout. The minimal image must be at most [`MINIMAL_LIMIT`] bytes.
@@ -456,7 +456,7 @@ pub fn run_args(doc_run: &[String], name: &str, port: u16) -> Result<Vec<String>
     Ok(args)
 }
 
-/// The host's own build (the `suites` profile, as the other suites'): its binary, and that
+/// The host's own build (the debug build, as the other suites'): its binary, and that
 /// binary serving on a loopback port.
 struct HostBuild {
     binary: PathBuf,
@@ -470,18 +470,10 @@ impl HostBuild {
         crate::process::run(
             root,
             &cargo,
-            &[
-                "build",
-                "--profile",
-                "suites",
-                "--locked",
-                "--bin",
-                "double-support",
-            ]
-            .map(String::from),
+            &["build", "--locked", "--bin", "double-support"].map(String::from),
             None,
         )?;
-        let binary = crate::process::target_dir(root).join("suites/double-support");
+        let binary = crate::process::target_dir(root).join("debug/double-support");
         let mut server = Command::new(&binary)
             .args(["serve", "--bind", "127.0.0.1:0"])
             .stdin(Stdio::null())
