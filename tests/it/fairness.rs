@@ -331,14 +331,14 @@ fn an_answer_cut_after_its_head_is_logged_with_its_request_id_and_counted() {
             "--cache-bytes",
             "0",
             "--deadline-ms",
-            "500",
+            "100",
             "--stream-rate",
             "1000000000000",
         ],
         "warn",
         Stdio::piped(),
     );
-    let body = r#"{"vary": [{"parameter": "foot_separation", "start": 0.7, "stop": 1.4, "steps": 200}], "include_trajectories": true, "samples": 2000}"#;
+    let body = r#"{"vary": [{"parameter": "foot_separation", "start": 0.7, "stop": 1.4, "steps": 200}], "include_trajectories": true, "samples": 10000}"#;
     let post = |id: &str, read: Option<usize>| {
         let mut stream = connect_from("127.0.0.1", &address);
         write!(
@@ -366,8 +366,9 @@ fn an_answer_cut_after_its_head_is_logged_with_its_request_id_and_counted() {
         }
         (String::from_utf8_lossy(&head).to_string(), total)
     };
-    // Read to the end: the deadline, ten times over (`stream::OVERRUN`), stops the computation
-    // mid-body (168 MB: more than 5 s of an unoptimised build's compute).
+    // Read to the end: the deadline, ten times over (`stream::OVERRUN`, 1 s), stops the
+    // computation mid-body (the largest legal sweep, 840 MB: several seconds of compute even with
+    // the test build's optimised solver and writer).
     let (head, _) = post("cut-by-the-deadline", None);
     assert!(head.starts_with("HTTP/1.1 200"), "{head}");
     // Hang up after 64 KiB: the client closed.

@@ -30,8 +30,8 @@ use double_support_solver::fit::events::{DEFAULT_THRESHOLD, Foot, THRESHOLD_RANG
 use double_support_solver::fit::model_fit::{INPUT_NAMES, Tie};
 use double_support_solver::fit::trace::MAX_SAMPLES;
 use double_support_solver::fit::{
-    Analysis, Column, Columns, Detection, DetectionError, FitError, FitReport, Gait, LineTest,
-    Spread, SubjectSpec, Trace, TraceError, TraceInput, TraceRules, analyse,
+    AnalyseError, Analysis, Column, Columns, Detection, DetectionError, FitError, FitReport, Gait,
+    LineTest, Spread, SubjectSpec, Trace, TraceError, TraceInput, TraceRules, analyse,
 };
 use double_support_solver::gait::{GaitError, Stature, StepOptions, subject_gait};
 use double_support_solver::limits::Count;
@@ -1257,9 +1257,10 @@ impl PreparedFit {
             speed_mean: self.settings.speed_mean,
             gravity: GRAVITY,
         };
-        let analysis = analyse(&gait, &spec, None)
-            .map_err(|e| ApiError::Invalid(crate::error::Paths::TOP.errors(&e)))?;
-        deadline.check()?;
+        let analysis = analyse(&gait, &spec, None, deadline).map_err(|e| match e {
+            AnalyseError::Invalid(e) => ApiError::Invalid(crate::error::Paths::TOP.errors(&e)),
+            AnalyseError::DeadlineExceeded => ApiError::Deadline(None),
+        })?;
         Ok((gait, analysis))
     }
 }

@@ -7,7 +7,17 @@ use super::model_fit::{
     FitChoice, FitError, FitReport, MeasuredDsp, Subject, Tie, fit_dsp, start_from,
 };
 use super::ramp::{LineTest, line_test};
-use crate::params::{Field, Parameter, Problem, ValidationErrors};
+use crate::params::{Deadline, Field, Parameter, Problem, ValidationErrors};
+use rayon::prelude::*;
+
+/// Why [`analyse`] gave no analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnalyseError {
+    /// The subject's settings are out of range, or no step length can be had.
+    Invalid(ValidationErrors),
+    /// The deadline passed before every DSP was fitted.
+    DeadlineExceeded,
+}
 
 /// What the caller says of the subject; what is not said comes from the trace.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,7 +128,8 @@ pub fn analyse(
     gait: &Gait,
     spec: &SubjectSpec,
     choice: Option<FitChoice>,
-) -> Result<Analysis, ValidationErrors> {
+    deadline: &Deadline,
+) -> Result<Analysis, AnalyseError> {
     let mut errors = ValidationErrors::default();
     let check = |errors: &mut ValidationErrors, p: Parameter, v: f64| {
         p.range().check(errors, Field::Param(p), v);
@@ -141,7 +152,7 @@ pub fn analyse(
         );
     }
     if !errors.0.is_empty() {
-        return Err(errors);
+        return Err(AnalyseError::Invalid(errors));
     }
     let strides: Vec<f64> = gait.feet.iter().flat_map(|f| f.strides()).collect();
     let stride = Spread::of(&strides);
@@ -160,11 +171,16 @@ pub fn analyse(
         .unwrap_or(foot_separation / (stride.mean / 2.0));
     let fore_aft = gait.dsps.first().is_some_and(|d| d.fore_aft.is_some());
     let choice = choice.unwrap_or_else(|| default_choice(fore_aft));
+    // Each DSP's fit is independent of the others': in parallel on the solver's threads (an hour
+    // at 1 kHz has thousands), in the trace's order, given up once the deadline has passed.
     let dsps = gait
         .dsps
-        .iter()
-        .map(|d| analyse_dsp(d, &subject, body_weight, speed_held, choice))
-        .collect();
+        .par_iter()
+        .map(|d| {
+            (!deadline.expired()).then(|| analyse_dsp(d, &subject, body_weight, speed_held, choice))
+        })
+        .collect::<Option<Vec<_>>>()
+        .ok_or(AnalyseError::DeadlineExceeded)?;
     let stances: Vec<f64> = gait
         .feet
         .iter()
@@ -185,6 +201,26 @@ pub fn analyse(
         dsp: Spread::of(&durations),
         dsps,
     })
+}
+
+/// Each DSP of `gait` fitted one after the other, with what `analysis` fitted them with: the
+/// sequential reference for the parallel pass of [`analyse`].
+#[cfg(test)]
+pub(crate) fn one_dsp_for_tests(gait: &Gait, analysis: &Analysis) -> Vec<DspAnalysis> {
+    let subject = &analysis.subject;
+    let body_weight = subject.mass * subject.gravity;
+    gait.dsps
+        .iter()
+        .map(|d| {
+            analyse_dsp(
+                d,
+                subject,
+                body_weight,
+                analysis.speed_held,
+                analysis.choice,
+            )
+        })
+        .collect()
 }
 
 fn analyse_dsp(

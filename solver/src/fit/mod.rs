@@ -18,7 +18,9 @@ pub mod trace;
 #[cfg(test)]
 mod real_trace_tests;
 
-pub use analysis::{Analysis, DspAnalysis, Spread, SubjectSpec, analyse, default_choice};
+pub use analysis::{
+    AnalyseError, Analysis, DspAnalysis, Spread, SubjectSpec, analyse, default_choice,
+};
 pub use events::{Detection, DetectionError, Dsp, Gait, Stance};
 pub use model_fit::{FitChoice, FitError, FitInputs, FitReport, Subject, fit_dsp};
 pub use ramp::{LineTest, line_test};

@@ -5,6 +5,7 @@ use super::analysis::{Spread, SubjectSpec, analyse};
 use super::events::{Detection, Gait};
 use super::model_fit::FitChoice;
 use super::trace::{Columns, Trace, TraceInput, TraceRules};
+use crate::params::Deadline;
 
 /// `tests/data/example_vertical_grf.csv`: time (s), one foot's vertical force (N), no header.
 pub(crate) fn vertical_trace() -> (Vec<f64>, Vec<f64>) {
@@ -199,6 +200,28 @@ fn the_vertical_trace_s_stance_stride_and_dsp_durations() {
 }
 
 #[test]
+fn the_dsps_fitted_in_parallel_are_those_fitted_one_by_one_and_a_passed_deadline_gives_none() {
+    let gait = vertical_gait(50.0);
+    let spec = SubjectSpec {
+        mass: None,
+        hip_height: 0.92,
+        foot_separation: Some(0.6),
+        speed_mean: None,
+        gravity: 9.81,
+    };
+    let analysis = analyse(&gait, &spec, None, &Deadline::default()).unwrap();
+    assert_eq!(analysis.dsps.len(), gait.dsps.len());
+    // Each DSP alone, in the trace's order, as `analyse` fits it (its choice and start).
+    let one_by_one = super::analysis::one_dsp_for_tests(&gait, &analysis);
+    assert_eq!(analysis.dsps, one_by_one);
+    let passed = Deadline::after(std::time::Duration::ZERO);
+    assert_eq!(
+        analyse(&gait, &spec, None, &passed),
+        Err(super::analysis::AnalyseError::DeadlineExceeded)
+    );
+}
+
+#[test]
 fn the_vertical_trace_s_rising_force_against_a_line_and_the_fitted_model() {
     let gait = vertical_gait(50.0);
     // The subject's hip height and step length are not in the trace's source: 0.92 m (the
@@ -210,7 +233,7 @@ fn the_vertical_trace_s_rising_force_against_a_line_and_the_fitted_model() {
         speed_mean: None,
         gravity: 9.81,
     };
-    let analysis = analyse(&gait, &spec, None).unwrap();
+    let analysis = analyse(&gait, &spec, None, &Deadline::default()).unwrap();
     assert!(analysis.mass_from_trace && (analysis.subject.mass - 97.82).abs() < 0.01);
     let r2 = spread(analysis.dsps.iter().map(|d| d.vertical_line.r_squared));
     let worst = spread(analysis.dsps.iter().map(|d| d.vertical_line.max_deviation));
@@ -320,7 +343,7 @@ fn rawdata_leg_angles_from_markers_against_the_fit_with_fore_aft_force() {
         speed_mean: Some(belt),
         gravity: 9.81,
     };
-    let analysis = analyse(&gait, &spec, None).unwrap();
+    let analysis = analyse(&gait, &spec, None, &Deadline::default()).unwrap();
     assert!((analysis.subject.foot_separation - 0.5598).abs() < 1e-4);
     for (k, d) in analysis.dsps.iter().enumerate() {
         let dsp = &gait.dsps[k];
@@ -367,7 +390,7 @@ fn rawdata_leg_angles_from_markers_against_the_fit_with_fore_aft_force() {
     }
     // All four free, the start speed runs to zero: the hip then hardly moves, so the front
     // leg's angle hardly turns, like the measured force's direction; no walking DSP does that.
-    let free = analyse(&gait, &spec, Some(FitChoice::ALL)).unwrap();
+    let free = analyse(&gait, &spec, Some(FitChoice::ALL), &Deadline::default()).unwrap();
     for d in &free.dsps {
         assert!(d.fit.as_ref().unwrap().inputs.speed_start < 1e-3);
     }
