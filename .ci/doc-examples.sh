@@ -19,5 +19,5 @@ if ! command -v jq >/dev/null 2>&1; then
   sudo=""; [ "$(id -u)" = 0 ] || sudo=sudo
   $sudo apt-get update -qq && $sudo apt-get install -y -qq jq >/dev/null
 fi
-echo "== the documents' examples against the optimised binary"
+echo "== the documents' examples against $dir/double-support"
 python3 docs/refresh_examples.py --check --binary "${CARGO_TARGET_DIR:-target}/$dir/double-support"

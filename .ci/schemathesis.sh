@@ -12,8 +12,8 @@ if ! python3 -c 'import schemathesis, sys; sys.exit(int(schemathesis.__version__
   python3 -m pip install --quiet --disable-pip-version-check 'schemathesis>=4,<5'
 fi
 
-# The test build's binary (Cargo.toml's dev profile optimises its solver and wire crate; SUITES_PROFILE=suites
-# runs an optimised one instead).
+# The test build's binary (Cargo.toml's dev profile optimises its solver and wire crate);
+# SUITES_PROFILE=suites runs an optimised one instead.
 profile="${SUITES_PROFILE:-dev}"
 cargo build --profile "$profile" --locked --bin double-support
 dir="$profile"; [ "$profile" = dev ] && dir=debug

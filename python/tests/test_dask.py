@@ -2,7 +2,7 @@
 distributed table equals the in-process one bit for bit whatever the chunking, past the in-process
 limit too (against in-process sweeps of its parts), a worker killed mid-study costs no row, an
 invalid chunk fails with the package's error, and the Sobol study solved chunk by chunk equals
-the in-process one bit for bit."""
+the in-process one bit for bit, a worker killed in the middle of it included."""
 
 from __future__ import annotations
 
@@ -11,6 +11,8 @@ import pickle
 import signal
 import subprocess
 import sys
+import threading
+import time
 from typing import Any, Iterator
 
 import numpy as np
@@ -238,6 +240,42 @@ def test_the_sobol_study_has_no_solve_limit_but_the_in_process_checks(client: An
         with pytest.raises(ds.InvalidInput) as e:
             dsd.sensitivity(chunk_rows=bad, **SOBOL)
         assert e.value.errors[0]["field"] == "chunk_rows"
+
+
+def test_a_worker_killed_mid_sobol_study_costs_time_not_the_answer() -> None:
+    study = {**SOBOL, "samples": 4096}
+    want = ds.sensitivity(method="sobol", **study)
+    prefix = "double-support-sobol-rows-"
+
+    def rows_in_memory(dask_scheduler: Any) -> int:
+        return sum(
+            1
+            for key, task in dask_scheduler.tasks.items()
+            if str(key).startswith(prefix) and task.state == "memory"
+        )
+
+    with _cluster() as cluster, distributed.Client(cluster) as client:
+        answer: dict = {}
+
+        def study_on_the_cluster() -> None:
+            answer["got"] = dsd.sensitivity(client=client, chunk_rows=64, **study)
+
+        thread = threading.Thread(target=study_on_the_cluster)
+        thread.start()
+        # Some chunks solved and kept, the study not over: kill a worker then.
+        give_up = time.monotonic() + 60
+        while client.run_on_scheduler(rows_in_memory) == 0:
+            assert time.monotonic() < give_up, "no chunk of the study was solved"
+            time.sleep(0.01)
+        victim = sorted(client.run(os.getpid).values())[0]
+        os.kill(victim, signal.SIGKILL)
+        assert thread.is_alive(), "the study ended before the kill"
+        thread.join(120)
+        assert not thread.is_alive()
+        assert victim not in client.run(os.getpid).values()
+    got = answer["got"]
+    assert got.sobol == want.sobol and got.inputs == want.inputs and got.warnings == want.warnings
+    assert_identical(got.to_pandas(), want.to_pandas())
 
 
 def test_a_sobol_chunk_with_invalid_inputs_fails_with_the_packages_error(client: Any) -> None:
