@@ -57,16 +57,19 @@ CMD ["serve"]
 # workers (`docker build --target dask-worker -t double-support-dask .`; docs/distributed.md):
 # the wheel built beside the binary, installed on the same slim Debian with its Python 3.11 and
 # the Dask stack pinned by python/requirements-dask.txt ---
-# pip verifies PyPI with the build image's CA bundle, the system's (cargo's too), not its own
-# certifi copy: the same authorities in a stock image, and a network whose proxy has its own
-# authority (where the build image was given it) works as well.
+# pip (and cargo, under maturin) verify PyPI and crates.io with the build image's CA bundle, not
+# pip's own certifi copy: the same authorities in a stock image, and a network whose proxy has its
+# own authority (where the build image was given it) works as well. The bundle is copied aside
+# first (/opt/build-ca.pem), because installing Python pulls in Debian's ca-certificates, whose
+# setup rewrites /etc/ssl/certs/ca-certificates.crt; the worker image keeps no copy.
 FROM build AS dask-wheel
-ENV PIP_CERT=/etc/ssl/certs/ca-certificates.crt
-RUN apt-get update && apt-get install -y --no-install-recommends python3-venv \
- && python3 -m venv /venv && /venv/bin/pip wheel --no-deps --wheel-dir /wheels ./python
+RUN cp /etc/ssl/certs/ca-certificates.crt /opt/build-ca.pem \
+ && apt-get update && apt-get install -y --no-install-recommends python3-venv \
+ && python3 -m venv /venv \
+ && PIP_CERT=/opt/build-ca.pem SSL_CERT_FILE=/opt/build-ca.pem CARGO_HTTP_CAINFO=/opt/build-ca.pem \
+    /venv/bin/pip wheel --no-deps --wheel-dir /wheels ./python
 FROM debian:bookworm-slim AS dask-worker
-COPY --from=build /etc/ssl/certs/ca-certificates.crt /etc/ssl/certs/ca-certificates.crt
-ENV PIP_CERT=/etc/ssl/certs/ca-certificates.crt
+COPY --from=build /etc/ssl/certs/ca-certificates.crt /opt/build-ca.pem
 RUN apt-get update && apt-get install -y --no-install-recommends python3 python3-venv \
  && rm -rf /var/lib/apt/lists/* \
  && python3 -m venv /opt/dask \
@@ -74,9 +77,9 @@ RUN apt-get update && apt-get install -y --no-install-recommends python3 python3
  && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /tmp --shell /usr/sbin/nologin dask
 COPY --from=dask-wheel /wheels /wheels
 COPY python/requirements-dask.txt /tmp/requirements-dask.txt
-RUN /opt/dask/bin/pip install --no-cache-dir -r /tmp/requirements-dask.txt \
+RUN PIP_CERT=/opt/build-ca.pem /opt/dask/bin/pip install --no-cache-dir -r /tmp/requirements-dask.txt \
         "$(ls /wheels/double_support-*.whl)[dask]" \
- && rm -rf /wheels /tmp/requirements-dask.txt
+ && rm -rf /wheels /tmp/requirements-dask.txt /opt/build-ca.pem
 # One solver thread per Dask thread (deploy/dask/'s workers run `--nthreads 1`).
 ENV PATH=/opt/dask/bin:$PATH \
     RAYON_NUM_THREADS=1
