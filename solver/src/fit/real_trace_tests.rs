@@ -199,16 +199,23 @@ fn the_vertical_trace_s_stance_stride_and_dsp_durations() {
     );
 }
 
-#[test]
-fn the_dsps_fitted_in_parallel_are_those_fitted_one_by_one_and_a_passed_deadline_gives_none() {
-    let gait = vertical_gait(50.0);
-    let spec = SubjectSpec {
+/// The example trace's subject: the trace's body weight; its hip height and step length are not
+/// in the trace's source: 0.92 m (the other recording's trochanter) and 0.6 m are assumptions
+/// (docs/fit.md).
+fn assumed_subject() -> SubjectSpec {
+    SubjectSpec {
         mass: None,
         hip_height: 0.92,
         foot_separation: Some(0.6),
         speed_mean: None,
         gravity: 9.81,
-    };
+    }
+}
+
+#[test]
+fn the_dsps_fitted_in_parallel_are_those_fitted_one_by_one_and_a_passed_deadline_gives_none() {
+    let gait = vertical_gait(50.0);
+    let spec = assumed_subject();
     let analysis = analyse(&gait, &spec, None, &Deadline::default()).unwrap();
     assert_eq!(analysis.dsps.len(), gait.dsps.len());
     // Each DSP alone, in the trace's order, as `analyse` fits it (its choice and start).
@@ -224,15 +231,7 @@ fn the_dsps_fitted_in_parallel_are_those_fitted_one_by_one_and_a_passed_deadline
 #[test]
 fn the_vertical_trace_s_rising_force_against_a_line_and_the_fitted_model() {
     let gait = vertical_gait(50.0);
-    // The subject's hip height and step length are not in the trace's source: 0.92 m (the
-    // other recording's trochanter) and 0.6 m are assumptions (docs/fit.md).
-    let spec = SubjectSpec {
-        mass: None,
-        hip_height: 0.92,
-        foot_separation: Some(0.6),
-        speed_mean: None,
-        gravity: 9.81,
-    };
+    let spec = assumed_subject();
     let analysis = analyse(&gait, &spec, None, &Deadline::default()).unwrap();
     assert!(analysis.mass_from_trace && (analysis.subject.mass - 97.82).abs() < 0.01);
     let r2 = spread(analysis.dsps.iter().map(|d| d.vertical_line.r_squared));
