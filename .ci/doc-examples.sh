@@ -10,14 +10,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# The test build's binary, as .ci/schemathesis.sh's (SUITES_PROFILE picks another profile).
-profile="${SUITES_PROFILE:-dev}"
-cargo build --profile "$profile" --locked --bin double-support
-dir="$profile"; [ "$profile" = dev ] && dir=debug
+# The test build's binary, as .ci/schemathesis.sh's (.ci/suites-binary.sh).
+binary="$(bash .ci/suites-binary.sh)"
 # The examples pipe answers through jq.
 if ! command -v jq >/dev/null 2>&1; then
   sudo=""; [ "$(id -u)" = 0 ] || sudo=sudo
   $sudo apt-get update -qq && $sudo apt-get install -y -qq jq >/dev/null
 fi
-echo "== the documents' examples against $dir/double-support"
-python3 docs/refresh_examples.py --check --binary "${CARGO_TARGET_DIR:-target}/$dir/double-support"
+echo "== the documents' examples against $binary"
+python3 docs/refresh_examples.py --check --binary "$binary"

@@ -12,16 +12,13 @@ if ! python3 -c 'import schemathesis, sys; sys.exit(int(schemathesis.__version__
   python3 -m pip install --quiet --disable-pip-version-check 'schemathesis>=4,<5'
 fi
 
-# The test build's binary (Cargo.toml's dev profile optimises its solver and wire crate);
-# SUITES_PROFILE=suites runs an optimised one instead.
-profile="${SUITES_PROFILE:-dev}"
-cargo build --profile "$profile" --locked --bin double-support
-dir="$profile"; [ "$profile" = dev ] && dir=debug
+# The test build's binary (.ci/suites-binary.sh; SUITES_PROFILE=suites for an optimised one).
+binary="$(bash .ci/suites-binary.sh)"
 log="$(mktemp)"
 out="$(mktemp)"
 # The work capacity raised: the fair shares count a study's evaluations as its work, and the
 # contract is tested here, not the admission (tests/it/fairness.rs does that).
-"${CARGO_TARGET_DIR:-target}/$dir/double-support" --bind 127.0.0.1:0 --log-format json \
+"$binary" --bind 127.0.0.1:0 --log-format json \
   --work-capacity 1000000 >"$out" 2>"$log" &
 pid=$!
 cleanup() { kill -TERM "$pid" 2>/dev/null || true; wait "$pid" 2>/dev/null || true; rm -f "$log" "$out"; }

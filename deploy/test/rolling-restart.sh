@@ -20,11 +20,8 @@ if ! command -v haproxy >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends haproxy
 fi
 
-# The test build's binary, as .ci/schemathesis.sh's: built once, reused.
-profile="${SUITES_PROFILE:-dev}"
-cargo build --profile "$profile" --locked --bin double-support
-dir="$profile"; [ "$profile" = dev ] && dir=debug
-binary="${CARGO_TARGET_DIR:-target}/$dir/double-support"
+# The test build's binary, as .ci/schemathesis.sh's (.ci/suites-binary.sh): built once, reused.
+binary="$(bash .ci/suites-binary.sh)"
 
 echo "== rolling restart behind $(haproxy -v | head -n 1)"
 exec python3 deploy/test/rolling_restart.py --binary "$binary" "$@"
